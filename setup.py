@@ -1,0 +1,33 @@
+"""sph_ros: an ament_python ROS 2 package that also installs with pip (console script `sph-ros`)."""
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "sph_ros"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    description="SPHysics-style SPH co-simulation node for ROS 2 Jazzy",
+    license="Apache-2.0",
+    python_requires=">=3.11,<3.12",
+    packages=find_packages(include=["sph_ros", "sph_ros.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", sorted(glob("config/*.yaml") + glob("config/*.xml"))),
+    ],
+    package_data={"sph_ros": ["data/*"]},
+    install_requires=[
+        "numpy", "numba", "pyyaml", "mcap", "rosbags", "rerun-sdk",
+        "ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp", "ros-jazzy-std-srvs",
+        "ros-jazzy-rosgraph-msgs",
+    ],
+    extras_require={"test": ["pytest", "mcap-ros2-support", "hypothesis", "psutil"]},
+    zip_safe=True,
+    entry_points={
+        "console_scripts": [
+            "sph-ros = sph_ros.cli:main",
+        ],
+    },
+)

@@ -1,0 +1,36 @@
+"""`sph-ros`: one command line for every job (run, solver, controller, replay, validate, ...)."""
+import argparse
+import importlib
+import os
+import sys
+
+# name -> (module, help). Each module has add_arguments(parser) and main(args) -> exit code.
+COMMANDS = {
+    "run": ("sph_ros.run", "run a scene headless (no ROS graph): log, recording, summary"),
+}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="sph-ros", description=__doc__)
+    parser.add_argument("--threads", type=int, default=None, help="Numba threads (default: all cores)")
+    sub = parser.add_subparsers(dest="command", required=True)
+    modules = {}
+    for name, (mod, help_) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_)
+        modules[name] = importlib.import_module(mod)
+        modules[name].add_arguments(p)
+    argv = sys.argv[1:] if argv is None else argv
+    args, rest = parser.parse_known_args(argv)
+    if rest and args.command not in ("solver", "controller"):
+        parser.error(f"unrecognized arguments: {' '.join(rest)}")
+    args.ros_args = rest
+    if args.threads:
+        os.environ["NUMBA_NUM_THREADS"] = str(args.threads)
+        import numba
+
+        numba.set_num_threads(args.threads)
+    return modules[args.command].main(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

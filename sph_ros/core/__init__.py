@@ -1,0 +1,1 @@
+"""Numerical core: SPHysics-style weakly-compressible SPH. Imports no ROS."""

@@ -1,0 +1,56 @@
+"""Cubic spline kernel (Monaghan & Lattanzio 1985), support 2h, as in SPHysics (seed eq. 9).
+
+Scalar functions, compiled with Numba and inlined into the pair loops.
+"""
+import math
+
+from numba import njit
+
+# alpha_D of eq. 9 without the h^-d factor, for d = 1, 2, 3.
+NORM_1D = 2.0 / 3.0
+NORM_2D = 10.0 / (7.0 * math.pi)
+NORM_3D = 1.0 / math.pi
+
+
+@njit(cache=True, inline="always")
+def shape(q):
+    """Dimensionless kernel shape f(q), W = alpha_D h^-d f(q) (eq. 9)."""
+    if q < 1.0:
+        return 1.0 - 1.5 * q * q + 0.75 * q * q * q
+    if q < 2.0:
+        t = 2.0 - q
+        return 0.25 * t * t * t
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def dshape(q):
+    """df/dq of the kernel shape (derivative of eq. 9)."""
+    if q < 1.0:
+        return -3.0 * q + 2.25 * q * q
+    if q < 2.0:
+        t = 2.0 - q
+        return -0.75 * t * t
+    return 0.0
+
+
+@njit(cache=True)
+def w(r, h, dim):
+    """Kernel value W(r, h) in 1, 2 or 3 dimensions (eq. 9)."""
+    q = r / h
+    if dim == 1:
+        return NORM_1D / h * shape(q)
+    if dim == 2:
+        return NORM_2D / (h * h) * shape(q)
+    return NORM_3D / (h * h * h) * shape(q)
+
+
+@njit(cache=True)
+def dw_dr(r, h, dim):
+    """Radial derivative dW/dr (eq. 9); grad W = dW/dr * r_vec / r."""
+    q = r / h
+    if dim == 1:
+        return NORM_1D / (h * h) * dshape(q)
+    if dim == 2:
+        return NORM_2D / (h * h * h) * dshape(q)
+    return NORM_3D / (h * h * h * h) * dshape(q)

@@ -1,0 +1,131 @@
+"""Particle-pair interactions in 3D: the same equations as pairs2d (seed eqs. 10-13, 16), z up."""
+import math
+
+from numba import njit, prange
+
+from .kernel import NORM_3D, dshape, shape
+from .terms import diffusion, tensile, viscosity
+
+
+@njit(parallel=True, fastmath=True, cache=True)
+def fluid_rates(n_fluid, pos, vel, rho, mass, h, prho2, csound, rtens, ptr, nbr, prm, acc, drho, xsph, dtmin):
+    """prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma, tensile_on, dp)."""
+    alpha, eps, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
+        prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
+    for i in prange(n_fluid):
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        zi = pos[i, 2]
+        ui = vel[i, 0]
+        vi = vel[i, 1]
+        wi = vel[i, 2]
+        rhoi = rho[i]
+        hi = h[i]
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        dr = 0.0
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        mumax = 0.0
+        for k in range(ptr[i], ptr[i + 1]):
+            j = nbr[k]
+            dx = xi - pos[j, 0]
+            dy = yi - pos[j, 1]
+            dz = zi - pos[j, 2]
+            r2 = dx * dx + dy * dy + dz * dz
+            hij = 0.5 * (hi + h[j])
+            if r2 >= 4.0 * hij * hij or r2 < 1e-24:
+                continue
+            r = math.sqrt(r2)
+            q = r / hij
+            ih = 1.0 / hij
+            fac = NORM_3D * ih * ih * ih * ih * dshape(q) / r  # grad W = fac * r_ij (eq. 9)
+            du = ui - vel[j, 0]
+            dv = vi - vel[j, 1]
+            dw = wi - vel[j, 2]
+            vdotr = du * dx + dv * dy + dw * dz
+            rhoj = rho[j]
+            pij = prho2[i] + prho2[j]
+            if vdotr < 0.0:
+                pi_ij, mu = viscosity(vdotr, r2, hij, alpha, csound[i], csound[j], rhoi, rhoj)
+                pij += pi_ij
+                mumax = max(mumax, mu)
+            if tens_on:
+                pij += tensile(rtens[i], rtens[j], q, dp * ih)
+            mj = mass[j]
+            ax -= mj * pij * fac * dx  # momentum, eq. 10
+            ay -= mj * pij * fac * dy
+            az -= mj * pij * fac * dz
+            dr += mj * vdotr * fac  # continuity, eq. 13
+            if delta > 0.0:
+                dr += diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zi - pos[j, 2], rho0, g, b, gamma,
+                                j < n_fluid)
+            if j < n_fluid:
+                xw = mj / (0.5 * (rhoi + rhoj)) * NORM_3D * ih * ih * ih * shape(q)
+                sx -= xw * du  # XSPH, eq. 16 (fluid neighbours only)
+                sy -= xw * dv
+                sz -= xw * dw
+        acc[i, 0] = ax
+        acc[i, 1] = ay
+        acc[i, 2] = az - g
+        drho[i] = dr
+        xsph[i, 0] = ui + eps * sx
+        xsph[i, 1] = vi + eps * sy
+        xsph[i, 2] = wi + eps * sz
+        amag = math.sqrt(ax * ax + ay * ay + (az - g) * (az - g))
+        dtf = math.sqrt(hi / amag) if amag > 0.0 else 1e30
+        dtmin[i] = min(dtf, hi / (csound[i] + mumax))  # force and CFL-viscous criteria (Monaghan 1992)
+
+
+@njit(parallel=True, fastmath=True, cache=True)
+def boundary_rates(n_fluid, n_active, pos, vel, rho, mass, h, ptr, nbr, prm, drho):
+    """Density rate of dynamic boundary particles from their fluid neighbours (eq. 13)."""
+    delta, dmode, c0, rho0, g, b, gamma = prm[3], prm[4], prm[5], prm[6], prm[2], prm[7], prm[8]
+    for i in prange(n_fluid, n_active):
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        zi = pos[i, 2]
+        rhoi = rho[i]
+        dr = 0.0
+        for k in range(ptr[i], ptr[i + 1]):
+            j = nbr[k]
+            dx = xi - pos[j, 0]
+            dy = yi - pos[j, 1]
+            dz = zi - pos[j, 2]
+            r2 = dx * dx + dy * dy + dz * dz
+            hij = 0.5 * (h[i] + h[j])
+            if r2 >= 4.0 * hij * hij or r2 < 1e-24:
+                continue
+            r = math.sqrt(r2)
+            ih = 1.0 / hij
+            fac = NORM_3D * ih * ih * ih * ih * dshape(r * ih) / r
+            vdotr = (vel[i, 0] - vel[j, 0]) * dx + (vel[i, 1] - vel[j, 1]) * dy + (vel[i, 2] - vel[j, 2]) * dz
+            dr += mass[j] * vdotr * fac
+            if delta > 0.0 and dmode == 1.0:
+                dr += diffusion(delta, dmode, hij, c0, rhoi, rho[j], mass[j], r2, fac, zi - pos[j, 2], rho0, g, b,
+                                gamma, True)
+        drho[i] = dr
+
+
+@njit(parallel=True, fastmath=True, cache=True)
+def kernel_sums(lo, hi, pos, rho, mass, h, ptr, nbr, fluid_only, n_fluid, num, den):
+    """num = sum m_j W_ij (incl. self), den = sum m_j/rho_j W_ij over rows lo..hi (eqs. 12, 18)."""
+    for i in prange(lo, hi):
+        w0 = NORM_3D / (h[i] * h[i] * h[i]) * shape(0.0)
+        s = mass[i] * w0 if not fluid_only else 0.0
+        t = mass[i] / rho[i] * w0 if not fluid_only else 0.0
+        for k in range(ptr[i], ptr[i + 1]):
+            j = nbr[k]
+            if fluid_only and j >= n_fluid:
+                continue
+            dx = pos[i, 0] - pos[j, 0]
+            dy = pos[i, 1] - pos[j, 1]
+            dz = pos[i, 2] - pos[j, 2]
+            hij = 0.5 * (h[i] + h[j])
+            wv = NORM_3D / (hij * hij * hij) * shape(math.sqrt(dx * dx + dy * dy + dz * dz) / hij)
+            s += mass[j] * wv
+            t += mass[j] / rho[j] * wv
+        num[i] = s
+        den[i] = t

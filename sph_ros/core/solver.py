@@ -1,0 +1,215 @@
+"""The time loop of one simulation: neighbour upkeep, rates, predictor-corrector, guards."""
+import copy
+import importlib
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import integrator as itg
+from .neighbours import Grid, NeighbourList
+from .particles import FLUID, PISTON, ParticleSet
+
+
+@dataclass
+class SolverSetup:
+    """Everything the solver needs, resolved from a scene (SI units)."""
+
+    particles: ParticleSet
+    domain_lo: np.ndarray
+    domain_hi: np.ndarray
+    rho0: float
+    g: float
+    c0: float
+    gamma: float
+    alpha: float
+    xsph_eps: float
+    dp: float
+    dt: float | None  # fixed step, or None for the variable step
+    cfl: float
+    density: str = "continuity"  # or "summation" (eq. 12)
+    delta: float = 0.0
+    delta_mode: str = "molteni"  # or "fourtakas"
+    tensile: bool = False
+    rho_band: tuple = (0.5, 2.0)  # allowed rho/rho0 before the run is stopped
+    skin_factor: float = 0.1  # neighbour skin as a fraction of the largest support 2 h
+    drives: list = field(default_factory=list)  # PistonDrive per wavemaker, indexed by body
+
+    @property
+    def b(self):
+        return self.c0 * self.c0 * self.rho0 / self.gamma  # eq. 14
+
+
+class BlowUp(RuntimeError):
+    """The run cannot go on: names the simulated time, the step, the particle and the criterion."""
+
+    def __init__(self, t, step, particle, criterion, detail):
+        self.t, self.step, self.particle, self.criterion = t, step, particle, criterion
+        super().__init__(f"stopped at t = {t:.6g} s, step {step}: {criterion} at particle {particle} ({detail})")
+
+
+class Solver:
+    """Steps one scene. Particles are kept sorted: fluid [0, n_fluid), boundary [n_fluid, n_active)."""
+
+    def __init__(self, setup: SolverSetup):
+        self.setup = setup
+        self.dim = setup.particles.dim
+        # Only the kernels of the scene's dimension are imported (and compiled).
+        self.pairs = importlib.import_module(f"sph_ros.core.pairs{self.dim}d")
+        h_max = float(setup.particles.h.max())
+        self.skin = setup.skin_factor * 2.0 * h_max
+        self.grid = Grid(setup.domain_lo, setup.domain_hi, 2.0 * h_max + self.skin)
+        self.prm = np.array([setup.alpha, setup.xsph_eps, setup.g, setup.delta,
+                             1.0 if setup.delta_mode == "fourtakas" else 0.0, setup.c0, setup.rho0, setup.b,
+                             setup.gamma, 1.0 if setup.tensile else 0.0, setup.dp])
+        self.relaxing = bool(setup.particles.relax.any())
+        self.reset()
+
+    def reset(self):
+        """Back to the scene's initial state."""
+        self.p = copy.deepcopy(self.setup.particles)
+        n, dim = self.p.n, self.dim
+        self.nl = NeighbourList(self.grid, self.skin, n)
+        self.pos_n = np.empty((n, dim))
+        self.vel_n = np.empty((n, dim))
+        self.rho_n = np.empty(n)
+        self.acc = np.zeros((n, dim))
+        self.xsph = np.zeros((n, dim))
+        self.drho = np.zeros(n)
+        self.press = np.zeros(n)
+        self.prho2 = np.zeros(n)
+        self.csound = np.zeros(n)
+        self.rtens = np.zeros(n)
+        self.dtmin = np.zeros(n)
+        self.num = np.zeros(n)
+        self.den = np.zeros(n)
+        nb = max(len(self.setup.drives), 1)
+        self.disp = np.zeros(nb)
+        self.speed = np.zeros(nb)
+        for d in self.setup.drives:
+            d.reset()
+        self.t = 0.0
+        self.steps = 0
+        self.dt = self.setup.dt or 0.0
+        self.removed = 0
+        self._rebuild()
+        itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
+                     self.press, self.prho2, self.csound, self.rtens)
+
+    @property
+    def n_boundary(self):
+        return self.n_active - self.n_fluid
+
+    def _rebuild(self):
+        self.n_fluid, nb = self.nl.sort(self.p)
+        self.n_active = self.n_fluid + nb
+        self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
+
+    def _rates(self):
+        s, p, nl = self.setup, self.p, self.nl
+        itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.press, self.prho2, self.csound,
+                     self.rtens)
+        self.pairs.fluid_rates(self.n_fluid, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2, self.csound, self.rtens,
+                               nl.ptr, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
+        if self.n_boundary:
+            self.pairs.boundary_rates(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.mass, p.h, nl.ptr, nl.nbr,
+                                      self.prm, self.drho)
+
+    def time_step_bound(self):
+        """CFL number times the smallest force / viscous bound of the last rates (Monaghan 1992)."""
+        return itg.min_dt(self.dtmin, self.n_fluid)
+
+    def step(self):
+        """Advance one time step (Monaghan 1989 predictor-corrector)."""
+        s, p = self.setup, self.p
+        dmax, vmax = itg.motion_bounds(self.n_active, p.pos, self.nl.pos_built, p.vel)
+        if dmax + 2.0 * vmax * self.dt >= 0.5 * self.skin:
+            self._rebuild()
+        na, nf = self.n_active, self.n_fluid
+        np.copyto(self.pos_n[:na], p.pos[:na])
+        np.copyto(self.vel_n[:na], p.vel[:na])
+        np.copyto(self.rho_n[:na], p.rho[:na])
+        self._rates()
+        dt = s.dt if s.dt else s.cfl * self.time_step_bound()
+        if not math.isfinite(dt) or dt <= 0.0:
+            raise BlowUp(self.t, self.steps, int(np.argmin(self.dtmin[:nf])), "time step", f"dt = {dt}")
+        self.dt = dt
+        d0, u0 = self.disp.copy(), self.speed.copy()
+        for k, drive in enumerate(s.drives):
+            self.disp[k], self.speed[k] = drive.advance(self.t + dt, dt)
+        itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc, self.drho,
+                    p.pos, p.vel, p.rho)
+        if s.drives:
+            itg.move_pistons(nf, na, p.kind, p.body, p.pos0, 0.5 * (d0 + self.disp), 0.5 * (u0 + self.speed),
+                             p.pos, p.vel)
+        self._rates()
+        itg.advance(nf, na, dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc, self.drho,
+                    p.pos, p.vel, p.rho)
+        if s.drives:
+            itg.move_pistons(nf, na, p.kind, p.body, p.pos0, self.disp, self.speed, p.pos, p.vel)
+        if s.density == "summation":
+            self._sums(0, nf, False)
+            p.rho[:nf] = self.num[:nf]  # density summation, eq. 12
+        if self.relaxing:
+            self._relax_boundary()
+        self.t += dt
+        self.steps += 1
+        self._guard()
+
+    def _sums(self, lo, hi, fluid_only):
+        p, nl = self.p, self.nl
+        self.pairs.kernel_sums(lo, hi, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.nbr, fluid_only, self.n_fluid,
+                               self.num, self.den)
+
+    def _relax_boundary(self):
+        """Deck density relaxation (seed eq. 18, as we read it): a flagged boundary particle takes the
+        Shepard-averaged density of its fluid neighbours, sum m W / sum (m/rho) W, and rho0 when dry."""
+        nf, na = self.n_fluid, self.n_active
+        self._sums(nf, na, True)
+        sel = slice(nf, na)
+        flag = self.p.relax[sel] == 1
+        wet = self.den[sel] > 1e-3 * self.num[sel].max(initial=0.0) / self.setup.rho0
+        rho = self.p.rho[sel]
+        rho[flag & wet] = self.num[sel][flag & wet] / self.den[sel][flag & wet]
+        rho[flag & ~wet] = self.setup.rho0
+
+    def _guard(self):
+        s, p = self.setup, self.p
+        code, i, removed = itg.guard(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.kind, s.domain_lo,
+                                     s.domain_hi, s.rho_band[0] * s.rho0, s.rho_band[1] * s.rho0)
+        if removed:
+            self.removed += removed
+            self._rebuild()
+        if code == itg.NON_FINITE:
+            raise BlowUp(self.t, self.steps, int(p.pid[i]), "non-finite state",
+                         f"x = {p.pos[i].tolist()}, u = {p.vel[i].tolist()}, rho = {p.rho[i]}")
+        if code == itg.DENSITY_BAND:
+            raise BlowUp(self.t, self.steps, int(p.pid[i]), "density outside the allowed band",
+                         f"rho/rho0 = {p.rho[i] / s.rho0:.4f}, allowed [{s.rho_band[0]}, {s.rho_band[1]}]")
+
+    # --- read-only views for measurements and outputs -------------------------------------------
+    def fluid(self):
+        nf = self.n_fluid
+        return self.p.pos[:nf], self.p.vel[:nf], self.p.rho[:nf]
+
+    def density_error(self):
+        """max |rho/rho0 - 1| over the fluid."""
+        rho = self.p.rho[:self.n_fluid]
+        return float(np.max(np.abs(rho / self.setup.rho0 - 1.0))) if rho.size else 0.0
+
+    def energy(self):
+        """Kinetic and gravitational potential energy of the fluid (J, or J/m in 2D)."""
+        pos, vel, _ = self.fluid()
+        m = self.p.mass[:self.n_fluid]
+        return float(0.5 * np.sum(m * np.sum(vel * vel, axis=1))), float(self.setup.g * np.sum(m * pos[:, -1]))
+
+    def pressures(self):
+        """Pressure of every active particle by eq. 14 (refreshed from the current density)."""
+        s = self.setup
+        return s.b * ((self.p.rho[:self.n_active] / s.rho0) ** s.gamma - 1.0)
+
+    def is_piston(self):
+        return self.p.kind[:self.n_active] == PISTON
+
+    def is_fluid(self):
+        return self.p.kind[:self.n_active] == FLUID

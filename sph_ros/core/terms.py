@@ -1,0 +1,38 @@
+"""Pair terms shared by the 2D and 3D loops, as scalar functions inlined by Numba."""
+from numba import njit
+
+from .kernel import shape
+
+
+@njit(cache=True, inline="always")
+def viscosity(vdotr, r2, hij, alpha, ci, cj, rhoi, rhoj):
+    """Monaghan artificial viscosity Pi_ij = -alpha c_ij mu_ij / rho_ij, eta^2 = 0.01 h^2 (eq. 11).
+
+    Returns (Pi_ij, |mu_ij|); only called for approaching pairs (v_ij . r_ij < 0).
+    """
+    mu = hij * vdotr / (r2 + 0.01 * hij * hij)
+    return -alpha * 0.5 * (ci + cj) * mu / (0.5 * (rhoi + rhoj)), -mu
+
+
+@njit(cache=True, inline="always")
+def tensile(ri, rj, q, q_dp):
+    """Tensile-instability term R_ij f_ij^4, f_ij = W(r)/W(dp) (Monaghan 2000)."""
+    f = shape(q) / shape(q_dp)
+    f2 = f * f
+    return (ri + rj) * f2 * f2
+
+
+@njit(cache=True, inline="always")
+def diffusion(delta, mode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, both_fluid):
+    """delta-SPH density diffusion: delta h c0 sum 2 (rho_j - rho_i) (r_ji . grad W)/r^2 V_j.
+
+    mode 0: Molteni & Colagrossi (2009), fluid pairs only; mode 1: Fourtakas et al. (2019), the
+    dynamic part rho - rho_hydrostatic, fluid and boundary neighbours.
+    """
+    if mode == 0.0 and not both_fluid:
+        return 0.0
+    drho = rhoj - rhoi
+    if mode == 1.0:
+        drho -= rho0 * ((1.0 + rho0 * g * zij / b) ** (1.0 / gamma) - 1.0)
+    # r_ji . grad_i W = -fac r2, so the term is -2 drho fac V_j
+    return -delta * hij * c0 * 2.0 * drho * fac * r2 / (r2 + 0.01 * hij * hij) * mj / rhoj

@@ -1,0 +1,1 @@
+"""Message building and logging (MCAP/rosbag2, Rerun); no ROS runtime needed."""

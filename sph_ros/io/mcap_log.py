@@ -1,0 +1,256 @@
+"""rosbag2 (Jazzy, MCAP storage) logging of CDR messages, with crash recovery."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import struct
+import threading
+from pathlib import Path
+from typing import Any, Iterator, Mapping, NamedTuple
+
+import yaml
+from mcap.exceptions import EndOfFile
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
+from mcap.writer import CompressionType, Writer
+
+from sph_ros.io.messages import msgdef, type_hash
+
+_INFINITE = {"sec": 9223372036, "nsec": 854775807}
+#: rosbag2 v9 QoS profile used unless ``add_topic(qos=...)`` overrides keys.
+DEFAULT_QOS = {
+    "history": "keep_last", "depth": 10, "reliability": "reliable", "durability": "volatile",
+    "deadline": _INFINITE, "lifespan": _INFINITE, "liveliness": "automatic",
+    "liveliness_lease_duration": _INFINITE, "avoid_ros_namespace_conventions": False,
+}
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+_MAGIC = b"\x89MCAP0\r\n"
+
+
+class _NoAliasDumper(yaml.SafeDumper):
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
+
+
+def _dump(obj: Any) -> str:
+    return yaml.dump(obj, Dumper=_NoAliasDumper, sort_keys=False)
+
+
+class LoggedMessage(NamedTuple):
+    topic: str
+    type_name: str
+    log_time: int  # ns
+    data: bytes
+
+
+class _FlushingFile:
+    """Write-only file whose every write reaches the OS at once (finished chunks survive a kill)."""
+
+    def __init__(self, path: Path):
+        self._f = open(path, "wb")
+
+    def write(self, data: bytes) -> int:
+        n = self._f.write(data)
+        self._f.flush()
+        return n
+
+    def tell(self) -> int:
+        return self._f.tell()
+
+    def close(self) -> None:
+        self._f.close()
+
+
+class Rosbag2Log:
+    """Writes ``folder/metadata.yaml`` and ``folder/<name>_0.mcap`` (profile ros2, cdr)."""
+
+    def __init__(self, folder: str | os.PathLike, *, name: str | None = None,
+                 chunk_size: int = 1 << 20, compression: str = "zstd"):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.path = self.folder / f"{name or self.folder.name}_0.mcap"
+        if self.path.exists():
+            raise FileExistsError(self.path)
+        self._lock = threading.Lock()
+        self._file = _FlushingFile(self.path)
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
+        self._writer.start(profile=Profile.ROS2, library="sph_ros")
+        self._topics: dict[str, dict[str, Any]] = {}  # topic -> {type, qos, channel, count}
+        self._schemas: dict[str, int] = {}
+        self._t_min: int | None = None
+        self._t_last = 0
+        self._closed = False
+        self._write_metadata()
+
+    def add_topic(self, topic: str, type_name: str, qos: Mapping[str, Any] | None = None) -> None:
+        """Declare a topic; ``qos`` overrides keys of :data:`DEFAULT_QOS`. Re-adding is a no-op."""
+        with self._lock:
+            if topic in self._topics:
+                if self._topics[topic]["type"] != type_name:
+                    raise ValueError(f"{topic} already added as {self._topics[topic]['type']}")
+                return
+            if type_name not in self._schemas:
+                self._schemas[type_name] = self._writer.register_schema(
+                    type_name, SchemaEncoding.ROS2, msgdef(type_name).encode())
+            profile = {**DEFAULT_QOS, **(qos or {})}
+            meta = {"offered_qos_profiles": _dump([profile]).strip(),
+                    "topic_type_hash": type_hash(type_name)}
+            channel = self._writer.register_channel(topic, MessageEncoding.CDR, self._schemas[type_name], meta)
+            self._topics[topic] = {"type": type_name, "qos": profile, "channel": channel, "count": 0}
+
+    def write(self, topic: str, t: float, cdr: bytes) -> None:
+        """Log CDR bytes at simulated time ``t`` >= 0 seconds (log and publish time); ``t`` must not decrease."""
+        self._write_ns(topic, round(t * 1e9), cdr)
+
+    def _write_ns(self, topic: str, ns: int, cdr: bytes) -> None:
+        with self._lock:
+            if self._closed:
+                raise ValueError("log is closed")
+            if ns < self._t_last:
+                raise ValueError(f"time went backwards on {topic}: {ns} ns < {self._t_last} ns")
+            info = self._topics[topic]
+            self._writer.add_message(info["channel"], log_time=ns, data=cdr, publish_time=ns,
+                                     sequence=info["count"])
+            info["count"] += 1
+            self._t_last = ns
+            if self._t_min is None:
+                self._t_min = ns
+
+    def flush(self) -> None:
+        """Write the current chunk to disk and refresh metadata.yaml."""
+        with self._lock:
+            self._writer._Writer__finalize_chunk()  # no public API for this in mcap 1.6
+            self._write_metadata()
+
+    def close(self) -> None:
+        """Finish the MCAP (summary, footer) and write the final metadata.yaml. Idempotent."""
+        with self._lock:
+            if self._closed:
+                return
+            self._closed = True
+            self._writer._Writer__finalize_chunk()
+            info = self._bag_info()
+            self._writer.add_metadata("rosbag2", {"serialized_metadata": _dump(info),
+                                                "ros_distro": "jazzy"})
+            self._writer.finish()
+            self._file.close()
+            self._write_metadata(info)
+
+    def __enter__(self) -> Rosbag2Log:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _bag_info(self) -> dict[str, Any]:
+        start = self._t_min or 0
+        duration = self._t_last - start if self._t_min is not None else 0
+        count = sum(i["count"] for i in self._topics.values())
+        return {
+            "version": 9, "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": count,
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": topic, "type": i["type"], "serialization_format": "cdr",
+                                    "offered_qos_profiles": [i["qos"]],
+                                    "type_description_hash": type_hash(i["type"])},
+                 "message_count": i["count"]}
+                for topic, i in self._topics.items()],
+            "compression_format": "", "compression_mode": "",
+            "relative_file_paths": [self.path.name],
+            "files": [{"path": self.path.name, "starting_time": {"nanoseconds_since_epoch": start},
+                       "duration": {"nanoseconds": duration}, "message_count": count}],
+            "custom_data": None, "ros_distro": "jazzy",
+        }
+
+    def _write_metadata(self, info: dict[str, Any] | None = None) -> None:
+        tmp = self.folder / "metadata.yaml.tmp"
+        tmp.write_text(_dump({"rosbag2_bagfile_information": info or self._bag_info()}))
+        os.replace(tmp, self.folder / "metadata.yaml")
+
+
+def _mcap_file(folder: str | os.PathLike) -> Path:
+    files = sorted(Path(folder).glob("*.mcap"))
+    if len(files) != 1:
+        raise FileNotFoundError(f"expected one .mcap in {folder}, found {len(files)}")
+    return files[0]
+
+
+def _whole_records_end(f: Any, size: int) -> int:
+    """Offset just past the last complete data/summary record (the footer is left out)."""
+    if f.read(8) != _MAGIC:
+        raise ValueError("not an MCAP file")
+    pos = 8
+    while pos + 9 <= size:
+        f.seek(pos)
+        opcode, length = struct.unpack("<BQ", f.read(9))
+        if opcode == 0x02 or pos + 9 + length > size:  # footer, or cut off
+            break
+        pos += 9 + length
+    f.seek(0)
+    return pos
+
+
+class _Prefix:
+    """Read-only view of the first ``end`` bytes of a file."""
+
+    def __init__(self, f: Any, end: int):
+        self._f, self._end = f, end
+
+    def read(self, n: int = -1) -> bytes:
+        left = self._end - self._f.tell()
+        return self._f.read(left if n < 0 else min(n, left))
+
+
+def _records(folder: str | os.PathLike) -> Iterator[Schema | Channel | Message]:
+    """Schema, channel and message records of the complete part of a (possibly truncated) bag."""
+    path = _mcap_file(folder)
+    with open(path, "rb") as f:
+        end = _whole_records_end(f, path.stat().st_size)
+        try:
+            for rec in StreamReader(_Prefix(f, end), validate_crcs=True).records:
+                if isinstance(rec, (Schema, Channel, Message)):
+                    yield rec
+        except EndOfFile:
+            pass
+
+
+def read_messages(folder: str | os.PathLike) -> Iterator[LoggedMessage]:
+    """All messages of the bag in file order, up to the last complete chunk if it was cut off."""
+    schemas: dict[int, str] = {}
+    channels: dict[int, tuple[str, str]] = {}
+    for rec in _records(folder):
+        if isinstance(rec, Schema):
+            schemas[rec.id] = rec.name
+        elif isinstance(rec, Channel):
+            channels[rec.id] = (rec.topic, schemas[rec.schema_id])
+        else:
+            yield LoggedMessage(*channels[rec.channel_id], rec.log_time, rec.data)
+
+
+def recover(folder: str | os.PathLike) -> int:
+    """Rewrite a cut-off bag as a valid MCAP plus metadata.yaml; returns the message count."""
+    src = _mcap_file(folder)
+    tmp = Path(folder) / ".recover"
+    shutil.rmtree(tmp, ignore_errors=True)
+    schemas: dict[int, str] = {}
+    channels: dict[int, str] = {}
+    count = 0
+    with Rosbag2Log(tmp, name=src.stem.removesuffix("_0")) as log:
+        for rec in _records(folder):
+            if isinstance(rec, Schema):
+                schemas[rec.id] = rec.name
+            elif isinstance(rec, Channel):
+                qos = yaml.safe_load(rec.metadata.get("offered_qos_profiles", "")) or [{}]
+                log.add_topic(rec.topic, schemas[rec.schema_id], qos[0])
+                channels[rec.id] = rec.topic
+            else:
+                log._write_ns(channels[rec.channel_id], rec.log_time, rec.data)
+                count += 1
+    os.replace(log.path, src)
+    os.replace(tmp / "metadata.yaml", Path(folder) / "metadata.yaml")
+    tmp.rmdir()
+    return count

@@ -1,0 +1,137 @@
+"""ROS 2 Jazzy messages as CDR bytes, built with the rosbags typestore (no rclpy needed)."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+from rosbags.typesys import Stores, get_typestore
+
+STORE = get_typestore(Stores.ROS2_JAZZY)
+_T = STORE.types
+
+#: Builder name -> ROS 2 type name.
+TYPES = {
+    "clock": "rosgraph_msgs/msg/Clock",
+    "pointcloud2": "sensor_msgs/msg/PointCloud2",
+    "point_stamped": "geometry_msgs/msg/PointStamped",
+    "vector3_stamped": "geometry_msgs/msg/Vector3Stamped",
+    "wrench_stamped": "geometry_msgs/msg/WrenchStamped",
+    "joint_state": "sensor_msgs/msg/JointState",
+    "float64": "std_msgs/msg/Float64",
+    "diagnostic_array": "diagnostic_msgs/msg/DiagnosticArray",
+}
+
+#: Standard particle-cloud fields and their dtypes (other fields keep their own dtype).
+CLOUD_DTYPES = {
+    **{k: np.dtype(np.float32) for k in ("x", "y", "z", "vx", "vy", "vz", "pressure", "density")},
+    "kind": np.dtype(np.uint8),
+}
+
+_POINTFIELD_TYPES = {
+    np.dtype(np.int8): 1, np.dtype(np.uint8): 2, np.dtype(np.int16): 3, np.dtype(np.uint16): 4,
+    np.dtype(np.int32): 5, np.dtype(np.uint32): 6, np.dtype(np.float32): 7, np.dtype(np.float64): 8,
+}
+
+
+@lru_cache(maxsize=None)
+def msgdef(type_name: str) -> str:
+    """Full ros2msg definition (top level plus ``MSG:`` blocks for nested types)."""
+    return STORE.generate_msgdef(type_name, ros_version=2)[0]
+
+
+@lru_cache(maxsize=None)
+def type_hash(type_name: str) -> str:
+    """RIHS01 type description hash, as in rosbag2 metadata."""
+    return STORE.hash_rihs01(type_name)
+
+
+def _ser(msg: Any) -> bytes:
+    return bytes(STORE.serialize_cdr(msg, msg.__msgtype__))
+
+
+def decode(type_name: str, cdr: bytes) -> Any:
+    """Deserialize CDR bytes into a rosbags message object."""
+    return STORE.deserialize_cdr(cdr, type_name)
+
+
+def stamp(t: float) -> Any:
+    """Simulated seconds -> builtin_interfaces/Time."""
+    sec, nsec = divmod(round(t * 1e9), 1_000_000_000)
+    return _T["builtin_interfaces/msg/Time"](sec=int(sec), nanosec=int(nsec))
+
+
+def _header(t: float, frame_id: str) -> Any:
+    return _T["std_msgs/msg/Header"](stamp=stamp(t), frame_id=frame_id)
+
+
+def _vec(xyz: Sequence[float]) -> Any:
+    return _T["geometry_msgs/msg/Vector3"](x=float(xyz[0]), y=float(xyz[1]), z=float(xyz[2]))
+
+
+def clock(t: float) -> bytes:
+    """rosgraph_msgs/Clock."""
+    return _ser(_T[TYPES["clock"]](clock=stamp(t)))
+
+
+def pointcloud2(t: float, frame_id: str, fields: Mapping[str, np.ndarray]) -> bytes:
+    """sensor_msgs/PointCloud2 (height 1, dense, little endian) from 1-D arrays of equal length."""
+    dtype = np.dtype([(k, CLOUD_DTYPES.get(k, np.asarray(v).dtype)) for k, v in fields.items()])
+    n = len(next(iter(fields.values()))) if fields else 0
+    buf = np.empty(n, dtype=dtype)
+    for k, v in fields.items():
+        buf[k] = v
+    pf = _T["sensor_msgs/msg/PointField"]
+    pfields = [pf(name=k, offset=dtype.fields[k][1], datatype=_POINTFIELD_TYPES[dtype[k]], count=1)
+               for k in dtype.names or ()]
+    msg = _T[TYPES["pointcloud2"]](
+        header=_header(t, frame_id), height=1, width=n, fields=pfields, is_bigendian=False,
+        point_step=dtype.itemsize, row_step=dtype.itemsize * n,
+        data=buf.view(np.uint8).reshape(-1), is_dense=True,
+    )
+    return _ser(msg)
+
+
+def point_stamped(t: float, frame: str, x: float, y: float, z: float) -> bytes:
+    """geometry_msgs/PointStamped."""
+    p = _T["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=float(z))
+    return _ser(_T[TYPES["point_stamped"]](header=_header(t, frame), point=p))
+
+
+def vector3_stamped(t: float, frame: str, x: float, y: float, z: float) -> bytes:
+    """geometry_msgs/Vector3Stamped."""
+    return _ser(_T[TYPES["vector3_stamped"]](header=_header(t, frame), vector=_vec((x, y, z))))
+
+
+def wrench_stamped(t: float, frame: str, force3: Sequence[float], torque3: Sequence[float]) -> bytes:
+    """geometry_msgs/WrenchStamped."""
+    w = _T["geometry_msgs/msg/Wrench"](force=_vec(force3), torque=_vec(torque3))
+    return _ser(_T[TYPES["wrench_stamped"]](header=_header(t, frame), wrench=w))
+
+
+def joint_state(t: float, names: Sequence[str], positions: Iterable[float],
+                velocities: Iterable[float], efforts: Iterable[float]) -> bytes:
+    """sensor_msgs/JointState (empty frame_id)."""
+    def f64(a: Iterable[float]) -> np.ndarray:
+        return np.asarray(list(a), dtype=np.float64)
+
+    return _ser(_T[TYPES["joint_state"]](
+        header=_header(t, ""), name=list(names), position=f64(positions),
+        velocity=f64(velocities), effort=f64(efforts),
+    ))
+
+
+def float64(v: float) -> bytes:
+    """std_msgs/Float64."""
+    return _ser(_T[TYPES["float64"]](data=float(v)))
+
+
+def diagnostic_array(t: float, statuses: Iterable[tuple[str, int, str, Mapping[str, str]]]) -> bytes:
+    """diagnostic_msgs/DiagnosticArray from (name, level, message, {key: value}) tuples."""
+    kv = _T["diagnostic_msgs/msg/KeyValue"]
+    st = [_T["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=int(level), name=name, message=message, hardware_id="sph_ros",
+        values=[kv(key=str(k), value=str(v)) for k, v in values.items()],
+    ) for name, level, message, values in statuses]
+    return _ser(_T[TYPES["diagnostic_array"]](header=_header(t, ""), status=st))

@@ -1,0 +1,41 @@
+"""Kernel sums of the fluid at arbitrary points, through the solver's cell grid (seed eqs. 23-26)."""
+import math
+
+from numba import njit
+
+from ..core.kernel import w
+
+
+@njit(cache=True)
+def point_sums(points, pos, vel, rho, press, mass, h, start, origin, inv_cell, shape, strides, offsets, out):
+    """For each point: out[:, 0] = sum m W (eq. 23), out[:, 1] = sum m/rho W, out[:, 2] = sum m/rho P W,
+    out[:, 3:3+dim] = sum m/rho v W. Fluid only (the first block of the cell-sorted particles)."""
+    dim = pos.shape[1]
+    for p in range(points.shape[0]):
+        for c in range(out.shape[1]):
+            out[p, c] = 0.0
+        c0 = 0
+        inside = True
+        for d in range(dim):
+            ic = int((points[p, d] - origin[d]) * inv_cell)
+            if ic < 1 or ic > shape[d] - 2:
+                inside = False
+            c0 += ic * strides[d]
+        if not inside:
+            continue
+        for o in offsets:
+            cc = c0 + o
+            for j in range(start[cc], start[cc + 1]):
+                r2 = 0.0
+                for d in range(dim):
+                    e = points[p, d] - pos[j, d]
+                    r2 += e * e
+                if r2 >= 4.0 * h[j] * h[j]:
+                    continue
+                wv = w(math.sqrt(r2), h[j], dim)
+                vol = mass[j] / rho[j] * wv
+                out[p, 0] += mass[j] * wv
+                out[p, 1] += vol
+                out[p, 2] += vol * press[j]
+                for d in range(dim):
+                    out[p, 3 + d] += vol * vel[j, d]

@@ -1,0 +1,125 @@
+"""Free-surface gauges (eq. 23), velocity and pressure probes (eqs. 24/26), forces and moments on
+structures, and the fluid force on each piston. Vectors are reported in 3D (a 2D scene's x-z plane
+is the y = 0 plane of REP 103)."""
+import numpy as np
+
+from ..core.particles import PISTON, STRUCTURE
+from ..scene.derived import spacing, tank_box
+from .kernel_sums import point_sums
+
+
+def to3(v, dim):
+    """Embed an x-z vector (2D) in x, y, z."""
+    v = np.asarray(v, float)
+    return v if dim == 3 else np.array([v[0], 0.0, v[1]])
+
+
+class Measurements:
+    def __init__(self, scene, solver):
+        self.scene, self.solver = scene, solver
+        self.dim = scene["dimensions"]
+        m = scene["measurements"]
+        self.gauges = m["gauges"]
+        self.probes = m["probes"]
+        self.pressure_probes = m["pressure_probes"]
+        self.structures = scene["structures"]
+        self.wavemakers = scene["wavemakers"]
+        dx, ds, h, hb, layers = spacing(scene)
+        self.h = h
+        lo, hi = tank_box(scene)
+        self.floor, self.top = lo[-1], hi[-1]
+        self.still = {g["name"]: self._still_level(g) for g in self.gauges}
+
+    def _still_level(self, g):
+        """Still-water level at a gauge: the top of the water block over it at t = 0, else the floor."""
+        levels = [b["max"][-1] for b in self.scene["fluid"]
+                  if b["min"][0] <= g["x"] <= b["max"][0] and (self.dim == 2 or b["min"][1] <= g["y"] <= b["max"][1])]
+        return max(levels, default=self.floor)
+
+    def _sums(self, points):
+        s = self.solver
+        g, nl, p = s.grid, s.nl, s.p
+        out = np.zeros((len(points), 3 + self.dim))
+        press = s.pressures()
+        point_sums(np.ascontiguousarray(points, dtype=np.float64), p.pos, p.vel, p.rho, press, p.mass, p.h, nl.start,
+                   g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
+        return out
+
+    def surface(self, x, y=0.0):
+        """Highest z where the kernel mass sum (eq. 23) reaches rho0/2, located by a scan at h/2 from the
+        top and bisection to h/100; the floor when the gauge is dry."""
+        rho_half = 0.5 * self.scene["physics"]["rho0"]
+        zs = np.arange(self.top + 2 * self.h, self.floor, -0.5 * self.h)
+        col = self._column(x, y, zs)
+        wet = np.nonzero(self._sums(col)[:, 0] >= rho_half)[0]
+        if not len(wet):
+            return self.floor
+        k = wet[0]
+        if k == 0:
+            return zs[0]
+        lo, hi = zs[k], zs[k - 1]  # wet below, dry above
+        while hi - lo > self.h / 100:
+            mid = 0.5 * (lo + hi)
+            if self._sums(self._column(x, y, [mid]))[0, 0] >= rho_half:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)
+
+    def _column(self, x, y, zs):
+        zs = np.asarray(zs, float)
+        if self.dim == 2:
+            return np.stack([np.full(len(zs), x), zs], axis=1)
+        return np.stack([np.full(len(zs), x), np.full(len(zs), y), zs], axis=1)
+
+    def probe_values(self, points):
+        """Shepard-normalised velocity and pressure at points: sum (m/rho) f W / sum (m/rho) W (eq. 26);
+        the normalisation reproduces a uniform field exactly even where the kernel is truncated.
+        NaN where no fluid is within reach."""
+        if not len(points):
+            return np.zeros((0, self.dim)), np.zeros(0)
+        out = self._sums(points)
+        den = out[:, 1]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            wet = den > 1e-6 * self.h ** 0
+            vel = np.where(wet[:, None], out[:, 3:] / den[:, None], np.nan)
+            p = np.where(wet, out[:, 2] / den, np.nan)
+        return vel, p
+
+    def body_loads(self, kind, body, ref):
+        """Force F = -sum P_b A_b n_b over the wetted boundary particles of a body, and its moment about
+        ref, M = sum (r_b - ref) x F_b (N and N m; per metre of width in 2D)."""
+        s = self.solver
+        na = s.n_active
+        p = s.p
+        sel = (p.kind[:na] == kind) & (p.body[:na] == body) & (p.area[:na] > 0)
+        press = s.pressures()[sel]
+        fb = -(press * p.area[:na][sel])[:, None] * p.normal[:na][sel]
+        if self.dim == 2:
+            fb = np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1)
+            r = np.stack([p.pos[:na][sel][:, 0], np.zeros(len(fb)), p.pos[:na][sel][:, 1]], axis=1)
+        else:
+            r = p.pos[:na][sel]
+        force = fb.sum(axis=0)
+        moment = np.cross(r - ref, fb).sum(axis=0)
+        return force, moment
+
+    def sample(self):
+        """One record of every measurement the scene declares, at the solver's current time."""
+        s = self.solver
+        rec = {"t": s.t, "gauges": {}, "probes": {}, "pressure_probes": {}, "structures": {}, "wavemakers": {}}
+        for g in self.gauges:
+            rec["gauges"][g["name"]] = (g["x"], g["y"], self.surface(g["x"], g["y"]) - self.still[g["name"]])
+        vel, _ = self.probe_values(np.array([p["point"] for p in self.probes]).reshape(-1, self.dim))
+        for k, pr in enumerate(self.probes):
+            rec["probes"][pr["name"]] = to3(vel[k], self.dim)
+        _, press = self.probe_values(np.array([p["point"] for p in self.pressure_probes]).reshape(-1, self.dim))
+        for k, pr in enumerate(self.pressure_probes):
+            rec["pressure_probes"][pr["name"]] = float(press[k])
+        for k, st in enumerate(self.structures):
+            ref = st["reference_point"] or list(0.5 * (np.array(st["min"]) + np.array(st["max"])))
+            rec["structures"][st["name"]] = self.body_loads(STRUCTURE, k, to3(ref, self.dim))
+        for k, wm in enumerate(self.wavemakers):
+            force, _ = self.body_loads(PISTON, k, np.zeros(3))
+            rec["wavemakers"][wm["name"]] = (float(s.disp[k]), float(s.speed[k]), float(force[0]))
+        return rec

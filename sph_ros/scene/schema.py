@@ -1,0 +1,226 @@
+"""Declarative schema of a scene file, and the validator that applies it (types, ranges, defaults).
+
+A field is `F(type, default, lo, hi, ...)`; a section is a dict of fields; `ListOf(section)` a list
+of sections; `Vec()` a list of floats of the scene's dimension (x, z in 2D; x, y, z in 3D).
+"""
+import math
+
+REQUIRED = object()
+
+
+class F:
+    def __init__(self, typ, default=REQUIRED, lo=None, hi=None, lo_open=False, choices=None, nullable=False):
+        self.typ, self.default, self.lo, self.hi = typ, default, lo, hi
+        self.lo_open, self.choices, self.nullable = lo_open, choices, nullable
+
+    def allowed(self):
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        lo = "-inf" if self.lo is None else f"{self.lo:g}"
+        hi = "inf" if self.hi is None else f"{self.hi:g}"
+        name = {float: "a number", int: "an integer", bool: "true or false", str: "a string"}[self.typ]
+        if self.typ in (float, int) and (self.lo is not None or self.hi is not None):
+            return f"{name} in {'(' if self.lo_open else '['}{lo}, {hi}]" + (" or null" if self.nullable else "")
+        return name + (" or null" if self.nullable else "")
+
+
+class Vec:
+    """A point or extent in the scene's dimension; `n` fixes the length (2 for a 2D-only field)."""
+
+    def __init__(self, default=REQUIRED, n=None):
+        self.default, self.n = default, n
+
+
+class ListOf:
+    def __init__(self, item, min_len=0, default=None):
+        self.item, self.min_len = item, min_len
+        self.default = [] if default is None else default
+
+
+class OneOf:
+    """A section chosen by its `kind` field."""
+
+    def __init__(self, variants, default=REQUIRED):
+        self.variants, self.default = variants, default
+
+
+POS = dict(lo=0.0, lo_open=True)
+SEGMENT = {"period": F(float, **POS, hi=100.0), "stroke": F(float, lo=0.0, hi=100.0), "cycles": F(float, **POS)}
+SCRIPTS = {
+    "none": {},
+    "sine": {"stroke": F(float, lo=0.0, hi=100.0), "period": F(float, **POS, hi=100.0), "ramp": F(float, 1.0, lo=0.0)},
+    "segments": {"segments": ListOf(SEGMENT, min_len=1), "blend": F(float, 0.25, **POS, hi=100.0)},
+    "solitary": {"height": F(float, **POS, hi=100.0), "delay": F(float, 0.0, lo=0.0)},
+}
+WALLS = ("bottom", "left", "right", "front", "back")  # front/back (y faces) exist in 3D only
+NAMED_POINT = {"name": F(str), "point": Vec()}
+
+SCHEMA = {
+    "name": F(str),
+    "description": F(str, ""),
+    "dimensions": F(int, choices=(2, 3)),
+    "domain": {"min": Vec(None), "max": Vec(None)},
+    "resolution": {
+        "dx": F(float, lo=0.0, lo_open=True, hi=10.0),
+        "h_over_dx": F(float, 1.3, lo=0.5, hi=3.0),
+        "boundary_dx": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
+        "boundary_h_over_dx": F(float, None, lo=0.5, hi=3.0, nullable=True),
+        "boundary_layers": F(int, 2, lo=1, hi=4),
+        "lattice": F(str, "cartesian", choices=("cartesian", "staggered")),
+        "kernel": F(str, "cubic_spline", choices=("cubic_spline",)),
+    },
+    "physics": {
+        "rho0": F(float, 1000.0, lo=1.0, hi=1e5),
+        "gravity": F(float, 9.81, lo=0.0, hi=1000.0),
+        "c0": F(float, None, lo=0.0, lo_open=True, hi=1e5, nullable=True),
+        "c0_factor": F(float, 10.0, lo=1.0, hi=1000.0),
+        "reference_depth": F(float, None, lo=0.0, lo_open=True, nullable=True),
+        "gamma": F(float, 7.0, lo=1.0, hi=10.0),
+        "alpha": F(float, 0.01, lo=0.0, hi=2.0),
+        "xsph_eps": F(float, 0.5, lo=0.0, hi=1.0),
+        "density": F(str, "continuity", choices=("continuity", "summation")),
+        "tensile_correction": F(bool, False),
+        "density_diffusion": F(float, 0.0, lo=0.0, hi=1.0),
+        "diffusion_variant": F(str, "molteni", choices=("molteni", "fourtakas")),
+    },
+    "time": {
+        "t_end": F(float, lo=0.0, lo_open=True, hi=1e6),
+        "dt": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
+        "cfl": F(float, 0.2, lo=0.0, lo_open=True, hi=1.0),
+        "allow_unstable_dt": F(bool, False),
+    },
+    "tank": {"min": Vec(None), "max": Vec(None), "walls": ListOf(F(str, choices=WALLS), default=list(WALLS))},
+    "fluid": ListOf({"min": Vec(), "max": Vec()}, min_len=1),
+    "slopes": ListOf({"start": Vec(n=2), "end": Vec(n=2)}),
+    "structures": ListOf({
+        "name": F(str),
+        "kind": F(str, "box", choices=("box",)),
+        "min": Vec(), "max": Vec(),
+        "hollow": F(bool, True),
+        "dx": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
+        "reference_point": Vec(None),
+        "density_relaxation": F(bool, False),
+    }),
+    "wavemakers": ListOf({
+        "name": F(str),
+        "x": F(float),
+        "script": OneOf(SCRIPTS, default={"kind": "none"}),
+        "limits": {"stroke": F(float, **POS, hi=100.0), "velocity": F(float, 2.0, **POS, hi=100.0),
+                   "acceleration": F(float, 20.0, **POS, hi=1e4)},
+        "command": {"timeout": F(float, 1.0, **POS), "fallback": F(str, "hold", choices=("hold", "script"))},
+    }),
+    "measurements": {
+        "gauges": ListOf({"name": F(str), "x": F(float), "y": F(float, 0.0)}),
+        "probes": ListOf(NAMED_POINT),
+        "pressure_probes": ListOf(NAMED_POINT),
+    },
+    "output": {
+        "sample_every": F(float, 0.01, **POS),
+        "particles_every": F(float, 0.05, **POS),
+        "include_boundary": F(bool, False),
+        "mcap": F(bool, True),
+        "rerun": F(bool, True),
+    },
+    "guards": {"density_band": ListOf(F(float, lo=0.0, hi=100.0), default=[0.5, 2.0])},
+}
+
+
+def validate(doc, spec, path, dim, problems):
+    """Return doc with defaults filled in; append (path, message) for each problem found."""
+    if isinstance(spec, dict):
+        return _section(doc, spec, path, dim, problems)
+    if isinstance(spec, ListOf):
+        return _list(doc, spec, path, dim, problems)
+    if isinstance(spec, OneOf):
+        return _one_of(doc, spec, path, dim, problems)
+    if isinstance(spec, Vec):
+        return _vec(doc, spec, path, dim, problems)
+    return _scalar(doc, spec, path, problems)
+
+
+def _join(path, key):
+    return f"{path}.{key}" if path else str(key)
+
+
+def _section(doc, spec, path, dim, problems):
+    if doc is None:
+        doc = {}
+    if not isinstance(doc, dict):
+        problems.append((path, f"expected a mapping of {sorted(spec)}, got {type(doc).__name__} {doc!r}"))
+        return None
+    for key in doc:
+        if key not in spec:
+            problems.append((_join(path, key), f"unknown field (allowed: {', '.join(spec)})"))
+    out = {}
+    for key, sub in spec.items():
+        p = _join(path, key)
+        if key not in doc:
+            default = getattr(sub, "default", None) if not isinstance(sub, dict) else {}
+            if default is REQUIRED:
+                problems.append((p, "missing required field" + (f" ({sub.allowed()})" if isinstance(sub, F) else "")))
+                continue
+            if not isinstance(sub, (dict, ListOf, OneOf)):
+                out[key] = default
+                continue
+            out[key] = validate(default, sub, p, dim, problems)
+            continue
+        out[key] = validate(doc[key], sub, p, dim, problems)
+    return out
+
+
+def _list(doc, spec, path, dim, problems):
+    if not isinstance(doc, list):
+        problems.append((path, f"expected a list, got {type(doc).__name__} {doc!r}"))
+        return []
+    if len(doc) < spec.min_len:
+        problems.append((path, f"needs at least {spec.min_len} entries, got {len(doc)}"))
+    return [validate(item, spec.item, f"{path}[{i}]", dim, problems) for i, item in enumerate(doc)]
+
+
+def _one_of(doc, spec, path, dim, problems):
+    if not isinstance(doc, dict) or "kind" not in doc:
+        problems.append((_join(path, "kind"), f"missing; one of {', '.join(spec.variants)}"))
+        return None
+    kind = doc["kind"]
+    if kind not in spec.variants:
+        problems.append((_join(path, "kind"), f"{kind!r} is not allowed; one of {', '.join(spec.variants)}"))
+        return None
+    out = _section({k: v for k, v in doc.items() if k != "kind"}, spec.variants[kind], path, dim, problems)
+    return None if out is None else {"kind": kind, **out}
+
+
+def _vec(doc, spec, path, dim, problems):
+    n = spec.n or dim
+    if doc is None and spec.default is None:
+        return None
+    if not isinstance(doc, (list, tuple)) or len(doc) != n:
+        problems.append((path, f"expected a list of {n} numbers ({'x, z' if n == 2 else 'x, y, z'}), got {doc!r}"))
+        return None
+    out = []
+    for i, v in enumerate(doc):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            problems.append((f"{path}[{i}]", f"expected a finite number, got {v!r}"))
+            return None
+        out.append(float(v))
+    return out
+
+
+def _scalar(doc, spec, path, problems):
+    if doc is None and spec.nullable:
+        return None
+    typ = spec.typ
+    ok = isinstance(doc, typ) and not (typ is not bool and isinstance(doc, bool))
+    if typ is float and isinstance(doc, int) and not isinstance(doc, bool):
+        doc, ok = float(doc), True
+    if not ok:
+        problems.append((path, f"got {type(doc).__name__} {doc!r}; expected {spec.allowed()}"))
+        return None
+    if spec.choices and doc not in spec.choices:
+        problems.append((path, f"{doc!r} is not allowed; expected {spec.allowed()}"))
+        return None
+    if typ in (int, float):
+        if not math.isfinite(doc) or (spec.lo is not None and (doc < spec.lo or (spec.lo_open and doc == spec.lo))) \
+                or (spec.hi is not None and doc > spec.hi):
+            problems.append((path, f"{doc!r} is out of range; expected {spec.allowed()}"))
+            return None
+    return doc
