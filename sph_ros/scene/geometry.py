@@ -1,7 +1,9 @@
 """Turn a validated scene into particles: water lattices, tank walls, slopes, structures, pistons.
 
-Boundary particles are laid in `boundary_layers` staggered rows (offset ds/2 along the normal and
-ds/2 along the wall, as SPHysics lays its dynamic boundaries) behind each wetted face. Each carries
+Boundary particles are laid in `boundary_layers` rows ds apart behind each wetted face, every other
+row shifted ds/2 along the wall (the staggered rows of SPHysics' dynamic boundaries), the first row
+ds/2 behind the face: water laid dx/2 in front of it then starts (dx + ds)/2 from the boundary, and
+the boundary has the fluid's number density. Each carries
 the unit normal pointing into the fluid and, on the wetted row, its tributary area.
 """
 import numpy as np
@@ -11,6 +13,7 @@ from ..core.particles import FLUID, PISTON, STRUCTURE, WALL, ParticleSet
 from ..core.solver import SolverSetup
 from ..core.wavemaker import PistonDrive
 from .derived import domain_box, sound_speed, spacing, tank_box, water_depth
+from .solids import solid_regions
 
 
 def lattice(lo, hi, dx, staggered):
@@ -28,16 +31,19 @@ def lattice(lo, hi, dx, staggered):
 
 
 def _face(origin, tangents, extents, normal, ds, layers):
-    """Particles of a flat face: `origin` + grid along `tangents` over `extents`, with rows behind it."""
-    grids = [np.arange(0.0, e + 1e-9, ds) for e in extents]
+    """Particles of a flat face: cell centres of a grid of pitch ~ds spanning `extents` along
+    `tangents` from `origin`, in rows behind the face (against `normal`)."""
+    counts = [max(1, int(round(e / ds))) for e in extents]
+    pitch = [e / n if e > 0 else ds for e, n in zip(extents, counts)]
+    grids = [(np.arange(n) + 0.5) * d for n, d in zip(counts, pitch)]
     uv = np.stack(np.meshgrid(*grids, indexing="ij"), axis=-1).reshape(-1, len(grids))
     pts, nrm, area = [], [], []
     for k in range(layers):
-        shift = (k % 2) * 0.5 * ds
-        p = origin + (uv + shift) @ np.asarray(tangents) - (0.5 * ds * k) * np.asarray(normal)
+        shift = (k % 2) * 0.5 * np.asarray(pitch)
+        p = origin + (uv + shift) @ np.asarray(tangents) - (ds * (k + 0.5)) * np.asarray(normal)
         pts.append(p)
         nrm.append(np.tile(normal, (len(p), 1)))
-        area.append(np.full(len(p), ds ** len(grids) if k == 0 else 0.0))
+        area.append(np.full(len(p), float(np.prod(pitch)) if k == 0 else 0.0))
     return np.concatenate(pts), np.concatenate(nrm), np.concatenate(area)
 
 
@@ -73,24 +79,24 @@ class _Builder:
 
     def tank(self):
         lo, hi, ds, L = self.lo, self.hi, self.ds, self.layers
-        ext = 0.5 * ds * L
+        ext = ds * L
         walls = set(self.scene["tank"]["walls"])
         faces = []
         if self.dim == 2:
             if "bottom" in walls:
                 faces.append(self.faces_2d(lo, [hi[0], lo[1]], [0, 1], ds, ext))
             if "left" in walls:
-                faces.append(self.faces_2d([lo[0], lo[1] + ds], [lo[0], hi[1]], [1, 0], ds))
+                faces.append(self.faces_2d([lo[0], lo[1]], [lo[0], hi[1]], [1, 0], ds))
             if "right" in walls:
-                faces.append(self.faces_2d([hi[0], lo[1] + ds], hi, [-1, 0], ds))
+                faces.append(self.faces_2d([hi[0], lo[1]], hi, [-1, 0], ds))
         else:
             e = hi - lo
             X, Y, Z = np.eye(3)
             spec = {"bottom": (lo - ext * (X + Y), [X, Y], [e[0] + 2 * ext, e[1] + 2 * ext], Z),
-                    "left": (lo + ds * Z - ext * Y, [Y, Z], [e[1] + 2 * ext, e[2] - ds], X),
-                    "right": (np.array([hi[0], lo[1], lo[2]]) + ds * Z - ext * Y, [Y, Z], [e[1] + 2 * ext, e[2] - ds], -X),
-                    "front": (lo + ds * Z + ds * X, [X, Z], [e[0] - 2 * ds, e[2] - ds], Y),
-                    "back": (np.array([lo[0], hi[1], lo[2]]) + ds * Z + ds * X, [X, Z], [e[0] - 2 * ds, e[2] - ds], -Y)}
+                    "left": (lo - ext * Y, [Y, Z], [e[1] + 2 * ext, e[2]], X),
+                    "right": (np.array([hi[0], lo[1], lo[2]]) - ext * Y, [Y, Z], [e[1] + 2 * ext, e[2]], -X),
+                    "front": (lo, [X, Z], [e[0], e[2]], Y),
+                    "back": (np.array([lo[0], hi[1], lo[2]]), [X, Z], [e[0], e[2]], -Y)}
             faces = [_face(o, t, x, n, ds, self.layers) for w, (o, t, x, n) in spec.items() if w in walls]
         if faces:
             self.add(faces, WALL)
@@ -103,7 +109,7 @@ class _Builder:
             if self.dim == 2:
                 self.add([self.faces_2d(a, b, n, self.ds)], WALL)
             else:
-                y0, y1 = self.lo[1] + self.ds, self.hi[1] - self.ds
+                y0, y1 = self.lo[1], self.hi[1]
                 origin = np.array([a[0], y0, a[1]])
                 tx = np.array([t[0], 0.0, t[1]])
                 n3 = np.array([n[0], 0.0, n[1]])
@@ -137,12 +143,12 @@ class _Builder:
         for k, w in enumerate(self.scene["wavemakers"]):
             x = w["x"]
             if self.dim == 2:
-                self.add([self.faces_2d([x, self.lo[1] + self.ds], [x, self.hi[1]], [1, 0], self.ds)], PISTON, k)
+                self.add([self.faces_2d([x, self.lo[1]], [x, self.hi[1]], [1, 0], self.ds)], PISTON, k)
             else:
                 Y, Z = np.eye(3)[1], np.eye(3)[2]
-                o = np.array([x, self.lo[1] + self.ds, self.lo[2] + self.ds])
+                o = np.array([x, self.lo[1], self.lo[2]])
                 e = self.hi - self.lo
-                self.add([_face(o, [Y, Z], [e[1] - 2 * self.ds, e[2] - self.ds], np.eye(3)[0], self.ds,
+                self.add([_face(o, [Y, Z], [e[1], e[2]], np.eye(3)[0], self.ds,
                                 self.layers)], PISTON, k)
 
     def fluid(self):
@@ -216,4 +222,4 @@ def build_setup(scene):
         particles=parts, domain_lo=lo, domain_hi=hi, rho0=rho0, g=g, c0=c0, gamma=gamma, alpha=phys["alpha"],
         xsph_eps=phys["xsph_eps"], dp=bld.dx, dt=t["dt"], cfl=t["cfl"], density=phys["density"],
         delta=phys["density_diffusion"], delta_mode=phys["diffusion_variant"], tensile=phys["tensile_correction"],
-        rho_band=tuple(scene["guards"]["density_band"]), drives=drives)
+        rho_band=tuple(scene["guards"]["density_band"]), drives=drives, solids=solid_regions(scene))

@@ -1,0 +1,23 @@
+name: bench_dam_break_2d
+description: >
+  Benchmark 2D dam break, the geometry of PySPH's dam_break_2d example: a 1 m x 2 m water column in a
+  4 m x 4 m tank. `sph-ros bench` sets resolution.dx to reach each particle count.
+dimensions: 2
+resolution:
+  dx: 0.02
+  h_over_dx: 1.3
+physics:
+  alpha: 0.05
+time:
+  t_end: 1.0
+  cfl: 0.2
+tank:
+  min: [0.0, 0.0]
+  max: [4.0, 4.0]
+  walls: [bottom, left, right]
+fluid:
+  - min: [0.0, 0.0]
+    max: [1.0, 2.0]
+output:
+  mcap: false
+  rerun: false

@@ -1,0 +1,55 @@
+name: large_wave_deck_2d
+description: >
+  Seed case 2, a large wave over a deck: a 9 m flume (x = -0.4 to 8.6 m, the piston at rest at x = 0)
+  with the deck's front edge 2 m from the piston; one piston stroke of T = 2 s and amplitude
+  A = 0.25 m (stroke 0.5 m) ramped in over 0.25 s, which by Biesel's transfer function asks for a
+  wave of about 0.34 m in 0.4 m of water: it breaks onto the deck. The seed gives neither the depth
+  nor the deck's size or elevation; our choices: 0.4 m of water, a deck 2 m long and 4 cm thick
+  with its underside 0.1 m above still water (z = 0.5 to 0.54 m), and a 1:4 beach at the far end.
+  `sph-ros validate` measures the front speed over the deck against the dam-break value
+  2 sqrt(g H0), H0 the largest water height over the deck's front edge (gauge deck_front), as the
+  seed does (it reports 2.99 +/- 0.06 against 2.88 +/- 0.07 m/s); the gauges behind the deck see
+  the jet; vary structures[0].min[1]/max[1] for the jet height against deck elevation (Fig. 9).
+dimensions: 2
+resolution:
+  dx: 0.02
+  h_over_dx: 1.3
+physics:
+  alpha: 0.05
+  xsph_eps: 0.5
+time:
+  t_end: 4.0
+  cfl: 0.2
+tank:
+  min: [-0.4, 0.0]
+  max: [8.6, 1.0]
+  walls: [bottom, left, right]
+fluid:
+  - min: [-0.4, 0.0]
+    max: [8.6, 0.4]
+slopes:
+  - {start: [6.6, 0.0], end: [8.6, 0.5]}
+structures:
+  - name: deck
+    min: [2.0, 0.5]
+    max: [4.0, 0.54]
+    reference_point: [2.0, 0.5]
+    density_relaxation: true
+wavemakers:
+  - name: piston
+    x: 0.0
+    script: {kind: sine, stroke: 0.5, period: 2.0, ramp: 0.25}
+    limits: {stroke: 0.3, velocity: 1.5, acceleration: 20.0}
+measurements:
+  gauges:
+    - {name: incident, x: 1.0}
+    - {name: deck_front, x: 2.02}
+    - {name: deck_mid, x: 3.0}
+    - {name: behind_deck, x: 4.3}
+    - {name: far, x: 5.0}
+  probes:
+    - {name: deck_front, point: [1.95, 0.45]}
+output:
+  sample_every: 0.01
+  particles_every: 0.05
+  rerun: false
