@@ -10,6 +10,8 @@ export ROS_LOG_DIR ?= $(CURDIR)/runs/ros_log
 .PHONY: run test install clean
 
 $(VENV)/.installed: setup.py constraints.txt
+	@$(PYTHON) -c 'import ensurepip, venv' 2>/dev/null || { echo "installing python3-venv"; \
+		apt-get update -qq && apt-get install -y -qq python3-venv; }
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -c constraints.txt -e '.[test]'
