@@ -28,6 +28,8 @@ setup(
     entry_points={
         "console_scripts": [
             "sph-ros = sph_ros.cli:main",
+            "solver = sph_ros.node.solver_cli:console_main",
+            "controller = sph_ros.node.controller_cli:console_main",
         ],
     },
 )

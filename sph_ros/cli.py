@@ -7,6 +7,13 @@ import sys
 # name -> (module, help). Each module has add_arguments(parser) and main(args) -> exit code.
 COMMANDS = {
     "run": ("sph_ros.run", "run a scene headless (no ROS graph): log, recording, summary"),
+    "bench": ("sph_ros.bench", "solver throughput, memory and start-up on 1 and 2 threads, PySPH side by side"),
+    "stability": ("sph_ros.stability.suite", "the stiff and extreme suite: a table of what stays stable and why not"),
+    "solver": ("sph_ros.node.solver_cli", "the ROS 2 co-simulation node (parameters after --ros-args)"),
+    "controller": ("sph_ros.node.controller_cli", "an example controller driving a wavemaker over its command topic"),
+    "replay": ("sph_ros.node.replay", "republish a log with its timing and /clock, or convert it to Rerun"),
+    "validate": ("sph_ros.validation.command", "run the validation cases at several resolutions: report.md, results.json, plots"),
+    "sweep": ("sph_ros.sweep", "run a grid of scene variants on Dask: one table and force/moment plots"),
 }
 
 

@@ -1,6 +1,7 @@
 """`sph-ros run SCENE`: the headless batch run, with no ROS graph."""
 import signal
 import sys
+import threading
 import time
 
 from .core.solver import BlowUp
@@ -46,7 +47,9 @@ def run(scene_path, out=None, overrides=(), t_end=None, progress=True):
     def on_signal(signum, _frame):
         stop["reason"] = f"interrupted by {signal.Signals(signum).name}"
 
-    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    # Signal handlers can only be installed from the main thread (a Dask worker runs this in another).
+    main_thread = threading.current_thread() is threading.main_thread()
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)} if main_thread else {}
     bar = _Progress(scene["time"]["t_end"], progress)
     status, reason = "ok", ""
     try:

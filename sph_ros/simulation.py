@@ -7,6 +7,7 @@ log/ (rosbag2 + MCAP), recording.rrd, measurements.csv and summary.json.
 import json
 import math
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -116,7 +117,7 @@ class Simulation:
         level = {"ok": "ok", "unstable": "error", "failed": "error", "interrupted": "warn"}[self.status]
         return {"status": level, "message": self.reason or "running", "sim_time": s.t, "steps": s.steps,
                 "dt": s.dt, "particles_fluid": s.n_fluid, "particles_boundary": s.n_boundary,
-                "particles_removed": s.removed, "particle_steps_per_s": rate,
+                "particles_removed": s.removed, "boundary_penetrations": s.penetrations, "particle_steps_per_s": rate,
                 "steps_per_s": self.run_steps / self.run_wall if self.run_wall > 0 else 0.0,
                 "real_time_factor": s.t / (time.perf_counter() - self.wall_start),
                 "max_density_error": s.density_error()}
@@ -136,6 +137,8 @@ class Simulation:
             "scene": self.scene["name"], "source": self.scene["source"], "version": __version__,
             "dimensions": self.scene["dimensions"],
             "particles": {"fluid": s.n_fluid, "boundary": s.n_boundary, "removed": s.removed},
+            "boundary_penetrations": {"particles": s.penetrations, "first": s.first_penetration, "by_solid": {
+                n: int(k) for n, k in zip(s.setup.solids.names if s.setup.solids else (), s.penetrations_by) if k}},
             "steps": s.steps, "sim_time_s": s.t, "last_dt_s": s.dt,
             "wall_time_s": self.run_wall, "compile_s": self.compile_s,
             "particle_steps_per_s": self.run_steps * s.n_active / self.run_wall if self.run_wall else None,
@@ -152,12 +155,22 @@ class Simulation:
         """Close every output and write summary.json (atomically); returns the summary."""
         if status:
             self.status, self.reason = status, reason or self.reason
+            if status == "interrupted":
+                try:
+                    self.diagnostics()  # the log's last message says why it ends here
+                except (OSError, ValueError):
+                    pass
         try:
             self.outputs.close()
         except OSError as e:
             self.status, self.reason = "failed", f"{self.reason}; closing outputs: {e}".lstrip("; ")
         summary = self.summary()
         tmp = self.out_dir / "summary.json.tmp"
-        tmp.write_text(json.dumps(summary, indent=2))
-        os.replace(tmp, self.out_dir / "summary.json")
+        try:
+            tmp.write_text(json.dumps(summary, indent=2))
+            os.replace(tmp, self.out_dir / "summary.json")
+        except OSError as e:  # e.g. the disk is full: say so where it can still be read
+            tmp.unlink(missing_ok=True)
+            sys.stderr.write(f"sph-ros: could not write {self.out_dir / 'summary.json'} ({e}); summary:\n"
+                             f"{json.dumps(summary, indent=2)}\n")
         return summary

@@ -4,10 +4,12 @@ description: >
   with the deck's front edge 2 m from the piston; one piston stroke of T = 2 s and amplitude
   A = 0.25 m (stroke 0.5 m) ramped in over 0.25 s, which by Biesel's transfer function asks for a
   wave of about 0.34 m in 0.4 m of water: it breaks onto the deck. The seed gives neither the depth
-  nor the deck's size or elevation; our choices: 0.4 m of water, a deck 2 m long and 4 cm thick
-  with its underside 0.1 m above still water (z = 0.5 to 0.54 m), and a 1:4 beach at the far end.
+  nor the deck's size or elevation; our choices: 0.4 m of water, a deck 1 m long and 4 cm thick
+  with its underside 5 cm above still water (z = 0.45 to 0.49 m; with 0.1 m the green water at
+  dx = 4 cm was too thin to time), and a 1:4 beach at the far end.
   `sph-ros validate` measures the front speed over the deck against the dam-break value
-  2 sqrt(g H0), H0 the largest water height over the deck's front edge (gauge deck_front), as the
+  2 sqrt(g H0), H0 the largest water height over the deck's front edge (gauge deck_front), over
+  the first half of the deck (10 % to 50 % of its length, before the thin sheet slows), as the
   seed does (it reports 2.99 +/- 0.06 against 2.88 +/- 0.07 m/s); the gauges behind the deck see
   the jet; vary structures[0].min[1]/max[1] for the jet height against deck elevation (Fig. 9).
 dimensions: 2
@@ -31,22 +33,22 @@ slopes:
   - {start: [6.6, 0.0], end: [8.6, 0.5]}
 structures:
   - name: deck
-    min: [2.0, 0.5]
-    max: [4.0, 0.54]
-    reference_point: [2.0, 0.5]
+    min: [2.0, 0.45]
+    max: [3.0, 0.49]
+    reference_point: [2.0, 0.45]
     density_relaxation: true
 wavemakers:
   - name: piston
     x: 0.0
     script: {kind: sine, stroke: 0.5, period: 2.0, ramp: 0.25}
-    limits: {stroke: 0.3, velocity: 1.5, acceleration: 20.0}
+    limits: {stroke: 0.26, velocity: 1.5, acceleration: 20.0}
 measurements:
   gauges:
     - {name: incident, x: 1.0}
     - {name: deck_front, x: 2.02}
-    - {name: deck_mid, x: 3.0}
-    - {name: behind_deck, x: 4.3}
-    - {name: far, x: 5.0}
+    - {name: deck_mid, x: 2.5}
+    - {name: behind_deck, x: 3.3}
+    - {name: far, x: 4.0}
   probes:
     - {name: deck_front, point: [1.95, 0.45]}
 output:

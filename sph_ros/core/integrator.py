@@ -12,9 +12,23 @@ NON_FINITE = 1
 DENSITY_BAND = 2
 
 
+CHUNKS = 64  # row blocks of the parallel passes that also reduce a maximum (one slot per block)
+
+
 @njit(parallel=True, cache=True)
 def eos_pass(n_active, rho, rho0, b, gamma, c0, press, prho2, csound, rtens):
     """Pressure (eq. 14), P/rho^2, sound speed and the tensile-correction factor R_i (Monaghan 2000)."""
+    if gamma == 7.0:  # the usual exponent: x^7 and x^3 by multiplication instead of pow
+        for i in prange(n_active):
+            x = rho[i] / rho0
+            x3 = x * x * x
+            p = b * (x3 * x3 * x - 1.0)  # eq. 14
+            pr = p / (rho[i] * rho[i])
+            press[i] = p
+            prho2[i] = pr
+            csound[i] = c0 * x3  # c = c0 (rho/rho0)^((gamma-1)/2)
+            rtens[i] = 0.2 * -pr if p < 0.0 else 0.01 * pr
+        return
     for i in prange(n_active):
         p = pressure(rho[i], rho0, b, gamma)
         pr = p / (rho[i] * rho[i])
@@ -25,16 +39,37 @@ def eos_pass(n_active, rho, rho0, b, gamma, c0, press, prho2, csound, rtens):
 
 
 @njit(parallel=True, cache=True)
-def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, vel, rho):
+def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, vel, rho, pos_built, bounds, save):
     """x = x^n + dt V, v = v^n + dt a, rho = rho^n + dt D: the predictor with dt/2 and, with the
-    mid-step rates and the full dt, the corrector x^{n+1} = 2 x^{n+1/2} - x^n (Monaghan 1989)."""
+    mid-step rates and the full dt, the corrector x^{n+1} = 2 x^{n+1/2} - x^n (Monaghan 1989).
+
+    save=True (predictor) first stores the state at t^n into pos_n, vel_n, rho_n. bounds[c] gets, per
+    block of rows, the largest squared fluid displacement since the neighbour list was built.
+    """
     dim = pos.shape[1]
-    for i in prange(n_active):
-        rho[i] = rho_n[i] + dt * drho[i]
-        if i < n_fluid:
+    nc = bounds.shape[0]
+    size = (n_active + nc - 1) // nc
+    for c in prange(nc):
+        lo = c * size
+        hi = min(lo + size, n_active)
+        d2max = 0.0
+        for i in range(lo, min(hi, n_fluid)):
+            d2 = 0.0
             for d in range(dim):
-                pos[i, d] = pos_n[i, d] + dt * xsph[i, d]
+                if save:
+                    pos_n[i, d] = pos[i, d]
+                    vel_n[i, d] = vel[i, d]
+                x = pos_n[i, d] + dt * xsph[i, d]
                 vel[i, d] = vel_n[i, d] + dt * acc[i, d]
+                pos[i, d] = x
+                e = x - pos_built[i, d]
+                d2 += e * e
+            d2max = max(d2max, d2)
+        for i in range(lo, hi):
+            if save:
+                rho_n[i] = rho[i]
+            rho[i] = rho_n[i] + dt * drho[i]
+        bounds[c] = d2max
 
 
 @njit(parallel=True, cache=True)
@@ -46,49 +81,85 @@ def move_pistons(n_fluid, n_active, kind, body, pos0, disp, speed, pos, vel):
             vel[i, 0] = speed[body[i]]
 
 
-@njit(cache=True)
-def motion_bounds(n_active, pos, pos_built, vel):
-    """Largest displacement since the neighbour list was built, and the largest speed."""
+@njit(parallel=True, cache=True)
+def displacement_bound(lo, hi, pos, pos_built, bounds):
+    """Largest displacement of rows lo..hi since the neighbour list was built (blocks as in advance)."""
     dim = pos.shape[1]
-    dmax = 0.0
-    vmax = 0.0
-    for i in range(n_active):
-        d2 = 0.0
-        v2 = 0.0
-        for d in range(dim):
-            e = pos[i, d] - pos_built[i, d]
-            d2 += e * e
-            v2 += vel[i, d] * vel[i, d]
-        dmax = max(dmax, d2)
-        vmax = max(vmax, v2)
-    return math.sqrt(dmax), math.sqrt(vmax)
+    nc = bounds.shape[0]
+    size = (hi - lo + nc - 1) // nc
+    for c in prange(nc):
+        a = lo + c * size
+        d2max = 0.0
+        for i in range(a, min(a + size, hi)):
+            d2 = 0.0
+            for d in range(dim):
+                e = pos[i, d] - pos_built[i, d]
+                d2 += e * e
+            d2max = max(d2max, d2)
+        bounds[c] = d2max
+    m = 0.0
+    for c in range(nc):
+        m = max(m, bounds[c])
+    return math.sqrt(m)
 
 
 @njit(cache=True)
-def guard(n_fluid, n_active, pos, vel, rho, kind, lo, hi, rho_lo, rho_hi):
-    """Check every active particle. Fluid particles outside [lo, hi] are marked removed (kind -1).
+def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s_normal, s_offset, s_body, s_ptr,
+          disp, crossed, by_solid):
+    """Check every active particle. Fluid particles outside [lo, hi] are marked removed (kind -1); a fluid
+    particle inside a solid region (core/penetration.py) is marked in crossed[pid] and counted in by_solid,
+    once per particle.
 
-    Returns (code, particle index, number removed): code NON_FINITE for a non-finite position,
-    velocity or density, DENSITY_BAND for a density outside [rho_lo, rho_hi].
+    Returns (code, particle index, number removed, particles newly found past a boundary face, index and
+    solid of the last of them): code NON_FINITE for a non-finite position, velocity or density,
+    DENSITY_BAND for a density outside [rho_lo, rho_hi].
     """
     dim = pos.shape[1]
     removed = 0
+    crossings = 0
+    ci = -1
+    cs = -1
+    n_solids = s_ptr.shape[0] - 1
     for i in range(n_active):
         r = rho[i]
         if not math.isfinite(r):
-            return NON_FINITE, i, removed
+            return NON_FINITE, i, removed, crossings, ci, cs
         for d in range(dim):
             if not (math.isfinite(pos[i, d]) and math.isfinite(vel[i, d])):
-                return NON_FINITE, i, removed
+                return NON_FINITE, i, removed, crossings, ci, cs
         if r < rho_lo or r > rho_hi:
-            return DENSITY_BAND, i, removed
+            return DENSITY_BAND, i, removed, crossings, ci, cs
         if i < n_fluid:
+            out = False
             for d in range(dim):
                 if pos[i, d] < lo[d] or pos[i, d] > hi[d]:
-                    kind[i] = -1
-                    removed += 1
+                    out = True
                     break
-    return OK, -1, removed
+            if out:
+                kind[i] = -1
+                removed += 1
+                continue
+            if crossed[pid[i]]:
+                continue
+            for s in range(n_solids):
+                inside = True
+                for k in range(s_ptr[s], s_ptr[s + 1]):
+                    c = s_offset[k]
+                    if s_body[k] >= 0:
+                        c += s_normal[k, 0] * disp[s_body[k]]
+                    for d in range(dim):
+                        c -= s_normal[k, d] * pos[i, d]
+                    if c <= 0.0:
+                        inside = False
+                        break
+                if inside:
+                    crossed[pid[i]] = True
+                    by_solid[s] += 1
+                    crossings += 1
+                    ci = i
+                    cs = s
+                    break
+    return OK, -1, removed, crossings, ci, cs
 
 
 def min_dt(dtmin, n_fluid):

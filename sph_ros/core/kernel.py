@@ -14,24 +14,19 @@ NORM_3D = 1.0 / math.pi
 
 @njit(cache=True, inline="always")
 def shape(q):
-    """Dimensionless kernel shape f(q), W = alpha_D h^-d f(q) (eq. 9)."""
-    if q < 1.0:
-        return 1.0 - 1.5 * q * q + 0.75 * q * q * q
-    if q < 2.0:
-        t = 2.0 - q
-        return 0.25 * t * t * t
-    return 0.0
+    """Dimensionless kernel shape f(q), W = alpha_D h^-d f(q) (eq. 9), written branch-free:
+    f = (2 - q)_+^3 / 4 - (1 - q)_+^3, which is 1 - 3/2 q^2 + 3/4 q^3 on [0, 1) and (2 - q)^3 / 4 on [1, 2)."""
+    a = max(2.0 - q, 0.0)
+    b = max(1.0 - q, 0.0)
+    return 0.25 * a * a * a - b * b * b
 
 
 @njit(cache=True, inline="always")
 def dshape(q):
-    """df/dq of the kernel shape (derivative of eq. 9)."""
-    if q < 1.0:
-        return -3.0 * q + 2.25 * q * q
-    if q < 2.0:
-        t = 2.0 - q
-        return -0.75 * t * t
-    return 0.0
+    """df/dq of the kernel shape (derivative of eq. 9): -3/4 (2 - q)_+^2 + 3 (1 - q)_+^2, branch-free."""
+    a = max(2.0 - q, 0.0)
+    b = max(1.0 - q, 0.0)
+    return 3.0 * b * b - 0.75 * a * a
 
 
 @njit(cache=True)

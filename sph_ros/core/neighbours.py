@@ -2,8 +2,11 @@
 
 Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that
 each block is contiguous and neighbours sit close in memory. The neighbour list (CSR, int32) holds
-every pair closer than 2 h_ij + skin and is reused until some particle may have moved half the skin.
-Fluid particles list fluid and boundary neighbours; boundary particles list fluid neighbours only.
+every pair closer than 2 h_ij + skin; it stays valid while no particle has moved half the skin since
+the build (the solver checks after every position update). Row i runs from ptr[i] to ptr[i+1] - 1 (one
+spare slot per row lets the fill write every candidate and advance only on a hit, without a branch).
+A fluid row lists its fluid neighbours first, up to split[i], then its boundary neighbours; a boundary
+row lists fluid neighbours only.
 """
 import numpy as np
 from numba import njit, prange
@@ -62,23 +65,21 @@ def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
     dim = pos.shape[1]
     n = 0
     for j in range(lo, hi):
-        if j == i:
-            continue
         r2 = 0.0
         for d in range(dim):
             e = pos[i, d] - pos[j, d]
             r2 += e * e
         rc = h[i] + h[j] + skin  # 2 h_ij + skin with h_ij the mean smoothing length
-        if r2 < rc * rc:
-            if fill:
-                nbr[base + n] = j
-            n += 1
+        if fill:
+            nbr[base + n] = j
+        n += (r2 < rc * rc) & (j != i)
     return n
 
 
 @njit(parallel=True, cache=True)
-def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin, ptr, nbr, counts, fill):
-    """Count (fill=False) or write from ptr (fill=True) the neighbours of every active particle."""
+def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin, ptr, nbr, counts, split, fill):
+    """Count (fill=False) or write from ptr (fill=True) the neighbours of every active particle:
+    fluid ones from the 3^d cells around it, then, for fluid rows, boundary ones (split[i] between)."""
     for i in prange(n_active):
         c = keys[i] if i < n_fluid else keys[i] - ncells
         base = ptr[i]
@@ -86,8 +87,11 @@ def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin
         for o in offsets:
             cc = c + o
             n += _scan(i, pos, h, start[cc], start[cc + 1], skin, nbr, base + n, fill)
-            if i < n_fluid:
-                b = ncells + cc
+        if fill:
+            split[i] = base + n
+        if i < n_fluid:
+            for o in offsets:
+                b = ncells + c + o
                 n += _scan(i, pos, h, start[b], start[b + 1], skin, nbr, base + n, fill)
         counts[i] = n
 
@@ -103,36 +107,47 @@ class NeighbourList:
         self.fill = np.empty(2 * grid.ncells + 1, dtype=np.int64)
         self.perm = np.empty(n, dtype=np.int64)
         self.ptr = np.zeros(n + 1, dtype=np.int64)
+        self.split = np.zeros(n, dtype=np.int64)
         self.counts = np.zeros(n, dtype=np.int64)
-        self.nbr = np.empty(max(16 * n, 1), dtype=np.int32)
+        self.nbr = np.empty(0, dtype=np.int32)
         self.pos_built = None
+        self.scratch = None
         self.builds = 0
 
-    def sort(self, parts):
-        """Reorder particles by (block, cell); returns (n_fluid, n_boundary)."""
+    def _permute(self, arrays):
+        """Reorder each array's rows by perm in place, through one reused scratch buffer."""
+        for a in arrays:
+            if self.scratch is None or self.scratch.nbytes < a.nbytes:
+                self.scratch = np.empty(a.nbytes, dtype=np.uint8)
+            buf = self.scratch[:a.nbytes].view(a.dtype).reshape(a.shape)
+            np.take(a, self.perm, axis=0, out=buf, mode="clip")  # mode="clip": unbuffered
+            a[...] = buf
+
+    def sort(self, parts, extra=()):
+        """Reorder particles (and the per-row arrays in extra) by (block, cell); returns (n_fluid, n_boundary)."""
         g = self.grid
         cell_keys(parts.pos, parts.kind, g.origin, 1.0 / g.cell, g.shape, g.strides, g.ncells, self.keys)
         counting_sort(self.keys, self.start, self.fill, self.perm)
-        parts.permute(self.perm)
-        self.keys[:] = self.keys[self.perm]
+        self._permute([getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys])
         n_fluid = int(self.start[g.ncells])
         n_active = int(self.start[2 * g.ncells])
         return n_fluid, n_active - n_fluid
 
     def build(self, parts, n_fluid, n_active):
-        """Sorted particles in; CSR neighbour list (ptr, nbr) out."""
+        """Sorted particles in; CSR neighbour list (ptr, split, nbr) out. Returns the number of pairs listed."""
         g = self.grid
-        self.ptr[:] = 0
-        neighbour_pass(n_fluid, n_active, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets,
-                       self.skin, self.ptr, self.nbr, self.counts, False)
+        args = (n_fluid, n_active, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.skin)
+        neighbour_pass(*args, self.ptr, self.nbr, self.counts, self.split, False)
         self.ptr[0] = 0
+        self.counts[:n_active] += 1  # the spare slot of each row
         np.cumsum(self.counts[:n_active], out=self.ptr[1:n_active + 1])
         self.ptr[n_active + 1:] = self.ptr[n_active]
-        total = int(self.ptr[n_active])
-        if total > self.nbr.shape[0]:
-            self.nbr = np.empty(int(total * 1.25) + 16, dtype=np.int32)
-        neighbour_pass(n_fluid, n_active, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets,
-                       self.skin, self.ptr, self.nbr, self.counts, True)
-        self.pos_built = parts.pos.copy()
+        size = int(self.ptr[n_active])
+        if size > self.nbr.shape[0]:
+            self.nbr = np.empty(int(size * 1.15) + 16, dtype=np.int32)
+        neighbour_pass(*args, self.ptr, self.nbr, self.counts, self.split, True)
+        if self.pos_built is None:
+            self.pos_built = np.empty_like(parts.pos)
+        np.copyto(self.pos_built, parts.pos)
         self.builds += 1
-        return total
+        return size - n_active

@@ -8,6 +8,7 @@ import numpy as np
 
 from . import integrator as itg
 from .neighbours import Grid, NeighbourList
+from .penetration import SolidRegions
 from .particles import FLUID, PISTON, ParticleSet
 
 
@@ -34,6 +35,7 @@ class SolverSetup:
     rho_band: tuple = (0.5, 2.0)  # allowed rho/rho0 before the run is stopped
     skin_factor: float = 0.1  # neighbour skin as a fraction of the largest support 2 h
     drives: list = field(default_factory=list)  # PistonDrive per wavemaker, indexed by body
+    solids: SolidRegions | None = None  # for the boundary-penetration guard
 
     @property
     def b(self):
@@ -81,6 +83,8 @@ class Solver:
         self.csound = np.zeros(n)
         self.rtens = np.zeros(n)
         self.dtmin = np.zeros(n)
+        self.bounds = np.zeros(itg.CHUNKS)  # per row block: largest squared displacement since the build
+        self.moved = 0.0  # largest displacement since the neighbour list was built
         self.num = np.zeros(n)
         self.den = np.zeros(n)
         nb = max(len(self.setup.drives), 1)
@@ -92,6 +96,11 @@ class Solver:
         self.steps = 0
         self.dt = self.setup.dt or 0.0
         self.removed = 0
+        self.crossed = np.zeros(n, np.bool_)  # by pid: fluid particles found past a boundary face
+        self.penetrations = 0
+        self.penetrations_by = np.zeros(max(len(self.setup.solids.names) if self.setup.solids else 0, 1),
+                                        np.int64)  # per solid of setup.solids
+        self.first_penetration = None  # (t, step, pid, solid name)
         self._rebuild()
         itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
                      self.press, self.prho2, self.csound, self.rtens)
@@ -100,17 +109,30 @@ class Solver:
     def n_boundary(self):
         return self.n_active - self.n_fluid
 
-    def _rebuild(self):
-        self.n_fluid, nb = self.nl.sort(self.p)
+    def _rebuild(self, extra=()):
+        """Sort the particles (and the per-row arrays in extra) by cell and list their neighbours."""
+        self.n_fluid, nb = self.nl.sort(self.p, extra)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
+        self.moved = 0.0
+
+    def _keep_list_valid(self, extra=()):
+        """After a position update: rebuild once some particle has moved half the skin since the last
+        build, so that every pair closer than 2 h_ij is listed wherever the rates are next evaluated."""
+        moved = math.sqrt(self.bounds.max())
+        if self.setup.drives:
+            moved = max(moved, itg.displacement_bound(self.n_fluid, self.n_active, self.p.pos, self.nl.pos_built,
+                                                      self.bounds))
+        self.moved = moved
+        if moved >= 0.5 * self.skin:
+            self._rebuild(extra)
 
     def _rates(self):
         s, p, nl = self.setup, self.p, self.nl
         itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.press, self.prho2, self.csound,
                      self.rtens)
         self.pairs.fluid_rates(self.n_fluid, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2, self.csound, self.rtens,
-                               nl.ptr, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
+                               nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
         if self.n_boundary:
             self.pairs.boundary_rates(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.mass, p.h, nl.ptr, nl.nbr,
                                       self.prm, self.drho)
@@ -122,13 +144,7 @@ class Solver:
     def step(self):
         """Advance one time step (Monaghan 1989 predictor-corrector)."""
         s, p = self.setup, self.p
-        dmax, vmax = itg.motion_bounds(self.n_active, p.pos, self.nl.pos_built, p.vel)
-        if dmax + 2.0 * vmax * self.dt >= 0.5 * self.skin:
-            self._rebuild()
         na, nf = self.n_active, self.n_fluid
-        np.copyto(self.pos_n[:na], p.pos[:na])
-        np.copyto(self.vel_n[:na], p.vel[:na])
-        np.copyto(self.rho_n[:na], p.rho[:na])
         self._rates()
         dt = s.dt if s.dt else s.cfl * self.time_step_bound()
         if not math.isfinite(dt) or dt <= 0.0:
@@ -137,16 +153,20 @@ class Solver:
         d0, u0 = self.disp.copy(), self.speed.copy()
         for k, drive in enumerate(s.drives):
             self.disp[k], self.speed[k] = drive.advance(self.t + dt, dt)
+        # predictor (saves the state at t^n in pos_n, vel_n, rho_n)
         itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc, self.drho,
-                    p.pos, p.vel, p.rho)
+                    p.pos, p.vel, p.rho, self.nl.pos_built, self.bounds, True)
         if s.drives:
             itg.move_pistons(nf, na, p.kind, p.body, p.pos0, 0.5 * (d0 + self.disp), 0.5 * (u0 + self.speed),
                              p.pos, p.vel)
+        self._keep_list_valid((self.pos_n, self.vel_n, self.rho_n))
         self._rates()
-        itg.advance(nf, na, dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc, self.drho,
-                    p.pos, p.vel, p.rho)
+        itg.advance(self.n_fluid, self.n_active, dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc,
+                    self.drho, p.pos, p.vel, p.rho, self.nl.pos_built, self.bounds, False)
+        nf, na = self.n_fluid, self.n_active
         if s.drives:
             itg.move_pistons(nf, na, p.kind, p.body, p.pos0, self.disp, self.speed, p.pos, p.vel)
+        self._keep_list_valid()
         if s.density == "summation":
             self._sums(0, nf, False)
             p.rho[:nf] = self.num[:nf]  # density summation, eq. 12
@@ -158,8 +178,8 @@ class Solver:
 
     def _sums(self, lo, hi, fluid_only):
         p, nl = self.p, self.nl
-        self.pairs.kernel_sums(lo, hi, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.nbr, fluid_only, self.n_fluid,
-                               self.num, self.den)
+        self.pairs.kernel_sums(lo, hi, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.split, nl.nbr, fluid_only, self.num,
+                               self.den)
 
     def _relax_boundary(self):
         """Deck density relaxation (seed eq. 18, as we read it): a flagged boundary particle takes the
@@ -175,17 +195,28 @@ class Solver:
 
     def _guard(self):
         s, p = self.setup, self.p
-        code, i, removed = itg.guard(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.kind, s.domain_lo,
-                                     s.domain_hi, s.rho_band[0] * s.rho0, s.rho_band[1] * s.rho0)
-        if removed:
-            self.removed += removed
-            self._rebuild()
+        sol = s.solids if s.solids is not None else SolidRegions.none(self.dim)
+        code, i, removed, crossings, ci, cs = itg.guard(
+            self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.kind, p.pid, s.domain_lo, s.domain_hi,
+            s.rho_band[0] * s.rho0, s.rho_band[1] * s.rho0, sol.normal, sol.offset, sol.body, sol.ptr, self.disp,
+            self.crossed, self.penetrations_by)
+        self.removed += removed
+        if crossings:
+            if not self.penetrations:
+                self.first_penetration = (self.t, self.steps, int(p.pid[ci]), sol.names[cs])
+            self.penetrations += crossings
         if code == itg.NON_FINITE:
             raise BlowUp(self.t, self.steps, int(p.pid[i]), "non-finite state",
                          f"x = {p.pos[i].tolist()}, u = {p.vel[i].tolist()}, rho = {p.rho[i]}")
         if code == itg.DENSITY_BAND:
             raise BlowUp(self.t, self.steps, int(p.pid[i]), "density outside the allowed band",
                          f"rho/rho0 = {p.rho[i] / s.rho0:.4f}, allowed [{s.rho_band[0]}, {s.rho_band[1]}]")
+        if sol.stop_after is not None and self.penetrations > sol.stop_after:
+            raise BlowUp(self.t, self.steps, int(p.pid[ci]), "boundary penetration",
+                         f"{self.penetrations} fluid particles found past a boundary face (last: {sol.names[cs]} at "
+                         f"x = {p.pos[ci].tolist()}), allowed {sol.stop_after}")
+        if removed:
+            self._rebuild()  # after the messages above: it reorders the particles
 
     # --- read-only views for measurements and outputs -------------------------------------------
     def fluid(self):

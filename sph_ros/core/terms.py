@@ -1,17 +1,36 @@
 """Pair terms shared by the 2D and 3D loops, as scalar functions inlined by Numba."""
+import math
+
 from numba import njit
 
 from .kernel import shape
 
 
 @njit(cache=True, inline="always")
-def viscosity(vdotr, r2, hij, alpha, ci, cj, rhoi, rhoj):
-    """Monaghan artificial viscosity Pi_ij = -alpha c_ij mu_ij / rho_ij, eta^2 = 0.01 h^2 (eq. 11).
+def viscosity(vdotr, hij, alpha, ci, cj, inv_d, inv_rho):
+    """Monaghan artificial viscosity Pi_ij = -alpha c_ij mu_ij / rho_ij, mu_ij = h v_ij.r_ij / (r^2 + eta^2),
+    eta^2 = 0.01 h^2 (eq. 11), from the reciprocals inv_d = 1/(r^2 + eta^2) and inv_rho = 1/rho_ij.
 
-    Returns (Pi_ij, |mu_ij|); only called for approaching pairs (v_ij . r_ij < 0).
+    Returns (Pi_ij, |mu_ij|). Only approaching pairs are viscous: callers pass min(v_ij . r_ij, 0), which
+    gives Pi_ij = 0 and mu_ij = 0 for receding ones.
     """
-    mu = hij * vdotr / (r2 + 0.01 * hij * hij)
-    return -alpha * 0.5 * (ci + cj) * mu / (0.5 * (rhoi + rhoj)), -mu
+    mu = hij * vdotr * inv_d
+    return -alpha * 0.5 * (ci + cj) * mu * inv_rho, -mu
+
+
+@njit(cache=True, inline="always")
+def reciprocals(r2, hi, hj, rhoi, rhoj):
+    """(r, 1/r, 1/h_ij, 1/(r^2 + eta^2), 1/rho_ij) for h_ij, rho_ij the pair means and eta^2 = 0.01 h_ij^2,
+    with one division for all four reciprocals (each is the product of the others over the whole)."""
+    r = math.sqrt(max(r2, 1e-24))
+    hs = hi + hj
+    hij = 0.5 * hs
+    d = r2 + 0.01 * hij * hij
+    rs = rhoi + rhoj
+    a = r * d
+    b = rs * hs
+    t = 1.0 / (a * b)
+    return r, t * d * b, 2.0 * t * a * rs, t * r * b, 2.0 * t * a * hs
 
 
 @njit(cache=True, inline="always")

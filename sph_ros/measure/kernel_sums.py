@@ -7,10 +7,14 @@ from ..core.kernel import w
 
 
 @njit(cache=True)
-def point_sums(points, pos, vel, rho, press, mass, h, start, origin, inv_cell, shape, strides, offsets, out):
+def point_sums(points, normals, pos, vel, rho, press, mass, h, start, origin, inv_cell, shape, strides, offsets,
+               out):
     """For each point: out[:, 0] = sum m W (eq. 23), out[:, 1] = sum m/rho W, out[:, 2] = sum m/rho P W,
-    out[:, 3:3+dim] = sum m/rho v W. Fluid only (the first block of the cell-sorted particles)."""
+    out[:, 3:3+dim] = sum m/rho v W. Fluid only (the first block of the cell-sorted particles).
+    When `normals` has a row per point, only fluid in front of the point, (x_j - x) . n > 0, counts
+    (the water a boundary face sees, not the water behind a thin wall)."""
     dim = pos.shape[1]
+    sided = normals.shape[0] == points.shape[0]
     for p in range(points.shape[0]):
         for c in range(out.shape[1]):
             out[p, c] = 0.0
@@ -27,10 +31,13 @@ def point_sums(points, pos, vel, rho, press, mass, h, start, origin, inv_cell, s
             cc = c0 + o
             for j in range(start[cc], start[cc + 1]):
                 r2 = 0.0
+                ahead = 0.0
                 for d in range(dim):
                     e = points[p, d] - pos[j, d]
                     r2 += e * e
-                if r2 >= 4.0 * h[j] * h[j]:
+                    if sided:
+                        ahead -= e * normals[p, d]
+                if r2 >= 4.0 * h[j] * h[j] or (sided and ahead <= 0.0):
                     continue
                 wv = w(math.sqrt(r2), h[j], dim)
                 vol = mass[j] / rho[j] * wv

@@ -8,6 +8,8 @@ from ..scene.derived import spacing, tank_box
 from .kernel_sums import point_sums
 
 
+WET_FACE = 0.02  # sum (m/rho) W of the water in front of a face particle: 0.24 on a wetted wall, 10 % of that
+
 def to3(v, dim):
     """Embed an x-z vector (2D) in x, y, z."""
     v = np.asarray(v, float)
@@ -31,18 +33,22 @@ class Measurements:
         self.still = {g["name"]: self._still_level(g) for g in self.gauges}
 
     def _still_level(self, g):
-        """Still-water level at a gauge: the top of the water block over it at t = 0, else the floor."""
-        levels = [b["max"][-1] for b in self.scene["fluid"]
+        """Still-water level at a gauge: the top of the water the lattice actually fills over it at t = 0
+        (whole rows of dx from the block's foot, which is the block's top when its height is a multiple
+        of dx), else the floor."""
+        dx = self.scene["resolution"]["dx"]
+        levels = [b["min"][-1] + dx * np.floor((b["max"][-1] - b["min"][-1]) / dx + 1e-9) for b in self.scene["fluid"]
                   if b["min"][0] <= g["x"] <= b["max"][0] and (self.dim == 2 or b["min"][1] <= g["y"] <= b["max"][1])]
         return max(levels, default=self.floor)
 
-    def _sums(self, points):
+    def _sums(self, points, normals=None):
         s = self.solver
         g, nl, p = s.grid, s.nl, s.p
         out = np.zeros((len(points), 3 + self.dim))
         press = s.pressures()
-        point_sums(np.ascontiguousarray(points, dtype=np.float64), p.pos, p.vel, p.rho, press, p.mass, p.h, nl.start,
-                   g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
+        normals = np.zeros((0, self.dim)) if normals is None else np.ascontiguousarray(normals, dtype=np.float64)
+        point_sums(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press, p.mass, p.h,
+                   nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
         return out
 
     def surface(self, x, y=0.0):
@@ -81,19 +87,32 @@ class Measurements:
         out = self._sums(points)
         den = out[:, 1]
         with np.errstate(invalid="ignore", divide="ignore"):
-            wet = den > 1e-6 * self.h ** 0
+            wet = den > 1e-6  # sum (m/rho) W is dimensionless, about 1 inside the water
             vel = np.where(wet[:, None], out[:, 3:] / den[:, None], np.nan)
             p = np.where(wet, out[:, 2] / den, np.nan)
         return vel, p
 
+    def face_pressures(self, points, normals):
+        """Pressure the water exerts at boundary particles on a face: the Shepard average (eq. 26) of the
+        fluid pressure over the water in front of each particle, (x_j - x_b) . n_b > 0, and 0 where that
+        water fills less than WET_FACE of the kernel (a dry face). Not the boundary particle's own
+        density: under dynamic boundaries that is the repulsion's working variable, and on the
+        hydrostatic test (dx = 2.5 cm, 0.3 s) it gave 20 % of rho0 g H^2/2 on a wall where this gives
+        88-112 %; one-sided, because the water behind a wall thinner than 2 h must not load it."""
+        out = self._sums(points, normals)
+        den = out[:, 1]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(den > WET_FACE, out[:, 2] / den, 0.0)
+
     def body_loads(self, kind, body, ref):
-        """Force F = -sum P_b A_b n_b over the wetted boundary particles of a body, and its moment about
-        ref, M = sum (r_b - ref) x F_b (N and N m; per metre of width in 2D)."""
+        """Force F = -sum P_b A_b n_b over the wetted-row boundary particles of a body (P_b from
+        face_pressures, A_b their tributary area), and its moment about ref, M = sum (r_b - ref) x F_b
+        (N and N m; per metre of width in 2D)."""
         s = self.solver
         na = s.n_active
         p = s.p
         sel = (p.kind[:na] == kind) & (p.body[:na] == body) & (p.area[:na] > 0)
-        press = s.pressures()[sel]
+        press = self.face_pressures(p.pos[:na][sel], p.normal[:na][sel])
         fb = -(press * p.area[:na][sel])[:, None] * p.normal[:na][sel]
         if self.dim == 2:
             fb = np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1)

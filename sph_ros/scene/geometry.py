@@ -47,14 +47,20 @@ def _face(origin, tangents, extents, normal, ds, layers):
     return np.concatenate(pts), np.concatenate(nrm), np.concatenate(area)
 
 
-def _dedupe(pts, *arrays, ds):
-    """Drop points that fall within the same ds/2 cell as an earlier one (corners of meeting faces)."""
+def _dedupe(pts, nrm, area, ds):
+    """Merge points that fall within the same ds/2 cell (corners of meeting faces): the first one keeps
+    its place, and the tributary area vectors A n of the merged points add up, so a corner cell shared
+    by two wetted faces carries the area of both (the force sum -P A n then counts each face once)."""
     if not len(pts):
-        return (pts, *arrays)
+        return pts, nrm, area
     key = np.floor(pts / (0.5 * ds) + 0.5).astype(np.int64)
-    _, first = np.unique(key, axis=0, return_index=True)
-    first.sort()
-    return (pts[first], *[a[first] for a in arrays])
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    vec = np.zeros((len(first), pts.shape[1]))
+    np.add.at(vec, inv.ravel(), area[:, None] * nrm)
+    a = np.linalg.norm(vec, axis=1)
+    n = np.where(a[:, None] > 0, vec / np.where(a > 0, a, 1.0)[:, None], nrm[first])
+    order = np.argsort(first)
+    return pts[first][order], n[order], a[order]
 
 
 class _Builder:
@@ -156,7 +162,7 @@ class _Builder:
         pts = np.concatenate([lattice(b["min"], b["max"], self.dx, sc["resolution"]["lattice"] == "staggered")
                               for b in sc["fluid"]])
         keep = np.ones(len(pts), bool)
-        m = 0.5 * self.dx
+        m = 0.5 * self.dx * (1.0 - 1e-6)  # a point dx/2 from a face stays, whatever the rounding
         for s in sc["structures"]:
             keep &= ~np.all((pts > np.array(s["min"]) - m) & (pts < np.array(s["max"]) + m), axis=1)
         for w in sc["wavemakers"]:

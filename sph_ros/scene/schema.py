@@ -4,8 +4,10 @@ A field is `F(type, default, lo, hi, ...)`; a section is a dict of fields; `List
 of sections; `Vec()` a list of floats of the scene's dimension (x, z in 2D; x, y, z in 3D).
 """
 import math
+import re
 
 REQUIRED = object()
+_FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 
 class F:
@@ -121,7 +123,8 @@ SCHEMA = {
         "mcap": F(bool, True),
         "rerun": F(bool, True),
     },
-    "guards": {"density_band": ListOf(F(float, lo=0.0, hi=100.0), default=[0.5, 2.0])},
+    "guards": {"density_band": ListOf(F(float, lo=0.0, hi=100.0), default=[0.5, 2.0]),
+               "max_penetrations": F(int, None, lo=0, nullable=True)},  # null: count boundary crossings only
 }
 
 
@@ -212,6 +215,8 @@ def _scalar(doc, spec, path, problems):
     ok = isinstance(doc, typ) and not (typ is not bool and isinstance(doc, bool))
     if typ is float and isinstance(doc, int) and not isinstance(doc, bool):
         doc, ok = float(doc), True
+    if typ is float and isinstance(doc, str) and _FLOAT.fullmatch(doc.strip()):
+        doc, ok = float(doc), True  # YAML 1.1 (PyYAML) reads 1e-5 as a string; YAML 1.2 as a number
     if not ok:
         problems.append((path, f"got {type(doc).__name__} {doc!r}; expected {spec.allowed()}"))
         return None

@@ -1,0 +1,431 @@
+"""`sph-ros bench`: solver throughput on 2D and 3D dam breaks from a flowing state, on 1 and 2 threads,
+with pair interactions, peak memory, JIT compile and warm start, this machine's memory bandwidth
+measured in the same run, and PySPH's 2D dam break side by side when a PySPH interpreter is given.
+
+Every measurement runs in its own child process (`python -m sph_ros.bench --child KIND ...`), so that
+peak memory and start-up are those of one case. Results: bench.json and bench.md in --out.
+
+Flowing state: the dam break is first run at k times the spacing up to t_flow (cached in --out), then
+each fluid particle is split into k^d children on its own k-times finer sub-lattice, jittered by
++-0.1 dx, with the parent's velocity and density, inside the boundary of the fine scene; a few warm-up
+steps follow before timing. At k = 1 the coarse run itself is timed.
+"""
+import dataclasses
+import json
+import os
+import platform
+import re
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = {2: ROOT / "config" / "bench_dam_break_2d.yaml", 3: ROOT / "config" / "dam_break_3d.yaml"}
+T_FLOW = {2: 0.25, 3: 0.15}  # s: the front has run about one column width (T = t sqrt(2 g / L) ~ 1.1)
+PEER = ROOT / "benchmarks" / "pysph_dam_break_2d.py"
+DEFAULT_PEER_PYTHON = "/tmp/pysph-venv/bin/python"
+
+# (dim, coarse dx, k): fine dx = coarse dx / k. 2D sizes ~23k, 82k, 177k, 309k, 477k particles;
+# 3D ~54k, 95k, 412k.
+FULL = [(2, 0.0105, 1), (2, 0.0105, 2), (2, 0.0105, 3), (2, 0.0105, 4), (2, 0.0105, 5),
+        (3, 0.029, 2), (3, 0.023, 2), (3, 0.0195, 3)]
+QUICK = [(2, 0.021, 1), (2, 0.021, 2), (3, 0.04, 2)]
+PARTICLE_STEPS = {2: 2e7, 3: 1e7}  # work per timed window (full run; quick: a tenth)
+
+
+def add_arguments(p):
+    p.add_argument("--quick", action="store_true", help="small sizes and short windows (about a minute)")
+    p.add_argument("--out", default="runs/bench", help="folder for bench.json, bench.md and cached states")
+    p.add_argument("--peer-python", default=DEFAULT_PEER_PYTHON,
+                   help="Python with PySPH installed, for the side-by-side 2D run ('' to skip)")
+    p.add_argument("--child", default=None, help=argparse_hidden())
+    p.add_argument("--case", default=None, help=argparse_hidden())
+
+
+def argparse_hidden():
+    import argparse
+
+    return argparse.SUPPRESS
+
+
+# --- child processes --------------------------------------------------------------------------------
+
+def _coarse_state(dim, dx_c, out):
+    """Fluid (pos, vel, rho) of the dam break at spacing dx_c at t_flow, run once and cached."""
+    from .core.particles import FLUID
+    from .core.solver import Solver
+    from .scene import load_scene
+    from .scene.geometry import build_setup
+
+    path = Path(out) / f"flowing_{dim}d_dx{dx_c:g}_t{T_FLOW[dim]:g}.npz"
+    if path.exists():
+        z = np.load(path)
+        return z["pos"], z["vel"], z["rho"]
+    s = Solver(build_setup(load_scene(SCENES[dim], [f"resolution.dx={dx_c}"])))
+    while s.t < T_FLOW[dim]:
+        s.step()
+    pos, vel, rho = (a.copy() for a in s.fluid())
+    keep = s.p.kind[:s.n_fluid] == FLUID
+    np.savez(path, pos=pos[keep], vel=vel[keep], rho=rho[keep])
+    return pos[keep], vel[keep], rho[keep]
+
+
+def _flowing_solver(dim, dx_c, k, out, seed=1):
+    """A Solver at spacing dx_c / k in the flowing state (see the module docstring)."""
+    from .core.particles import FLUID, ParticleSet
+    from .core.solver import Solver
+    from .scene import load_scene
+    from .scene.geometry import build_setup
+
+    pos_c, vel_c, rho_c = _coarse_state(dim, dx_c, out)
+    dx = dx_c / k
+    setup = build_setup(load_scene(SCENES[dim], [f"resolution.dx={dx}"]))
+    parts = setup.particles
+    fl = parts.kind == FLUID
+    mass, h = parts.mass[fl][0], parts.h[fl][0]
+    walls = ParticleSet(**{f: getattr(parts, f)[~fl] for f in ParticleSet.FIELDS})
+    grid = (np.arange(k) + 0.5 - 0.5 * k) * dx
+    offs = np.stack(np.meshgrid(*[grid] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
+    rng = np.random.default_rng(seed)
+    pos = (pos_c[:, None, :] + offs[None, :, :]).reshape(-1, dim)
+    if k > 1:
+        pos += rng.uniform(-0.1 * dx, 0.1 * dx, pos.shape)
+    m = len(offs)
+    n = len(pos)
+    fluid = ParticleSet(pos=pos, vel=np.repeat(vel_c, m, axis=0), rho=np.repeat(rho_c, m), mass=np.full(n, mass),
+                        h=np.full(n, h), kind=np.zeros(n, np.int8), body=np.full(n, -1, np.int32),
+                        normal=np.zeros((n, dim)), area=np.zeros(n), relax=np.zeros(n, np.int8), pos0=pos.copy(),
+                        pid=np.zeros(n, np.int64))
+    allp = ParticleSet.concat([fluid, walls])
+    allp.pid = np.arange(allp.n, dtype=np.int64)
+    return Solver(dataclasses.replace(setup, particles=allp))
+
+
+def _pairs_within(s):
+    """Listed pairs closer than 2 h_ij (what the pair loops actually interact)."""
+    from numba import njit, prange
+
+    @njit(parallel=True, cache=True)
+    def count(n, pos, h, ptr, nbr):
+        total = 0
+        for i in prange(n):
+            c = 0
+            for k in range(ptr[i], ptr[i + 1] - 1):  # the last slot of a row is spare
+                j = nbr[k]
+                r2 = 0.0
+                for d in range(pos.shape[1]):
+                    e = pos[i, d] - pos[j, d]
+                    r2 += e * e
+                rc = h[i] + h[j]
+                if r2 < rc * rc:
+                    c += 1
+            total += c
+        return total
+
+    return int(count(s.n_active, s.p.pos, s.p.h, s.nl.ptr, s.nl.nbr))
+
+
+def _window(s, steps, threads):
+    import numba
+
+    numba.set_num_threads(threads)
+    b0, t0 = s.nl.builds, s.t
+    pairs0, within0 = s.pairs_listed, _pairs_within(s)
+    w0 = time.perf_counter()
+    for _ in range(steps):
+        s.step()
+    wall = time.perf_counter() - w0
+    pairs1, within1 = s.pairs_listed, _pairs_within(s)
+    n = s.n_active
+    listed = 0.5 * (pairs0 + pairs1)
+    within = 0.5 * (within0 + within1)
+    return {"threads": threads, "steps": steps, "wall_s": wall, "particle_steps_per_s": steps * n / wall,
+            "pairs_listed_per_particle": listed / n, "pairs_within_2h_per_particle": within / n,
+            "pair_interactions_per_s": 2 * within * steps / wall,  # two rate evaluations per step
+            "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0}
+
+
+def _solver_bytes(s):
+    arrays = [getattr(s.p, f) for f in s.p.FIELDS] + [v for v in vars(s).values() if isinstance(v, np.ndarray)]
+    arrays += [v for v in vars(s.nl).values() if isinstance(v, np.ndarray)]
+    return sum(a.nbytes for a in arrays)
+
+
+def child_case(spec, out, quick):
+    dim, dx_c, k = spec
+    base_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    s = _flowing_solver(dim, dx_c, k, out)
+    for _ in range(10):  # warm-up: JIT cache load, first rebuilds after the split
+        s.step()
+    work = PARTICLE_STEPS[dim] * (0.1 if quick else 1.0)
+    steps = int(min(max(work / s.n_active, 10), 400))
+    runs = [_window(s, steps, 2), _window(s, steps, 1), _window(s, steps, 2)]
+    two = [r for r in runs if r["threads"] == 2]
+    best2 = max(two, key=lambda r: r["particle_steps_per_s"])
+    return {"dim": dim, "dx": dx_c / k, "k": k, "fluid": s.n_fluid, "boundary": s.n_boundary,
+            "particles": s.n_active, "t": s.t, "threads_2": best2, "threads_1": runs[1],
+            "speedup_2_over_1": best2["particle_steps_per_s"] / runs[1]["particle_steps_per_s"],
+            "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+            "rss_before_particles_bytes": base_rss, "solver_array_bytes": _solver_bytes(s),
+            "skin_over_2h": s.setup.skin_factor, "max_density_error": s.density_error()}
+
+
+def child_prepare(spec, out):
+    dim, dx_c, _ = spec
+    _coarse_state(dim, dx_c, out)
+    return {"prepared": [dim, dx_c]}
+
+
+def child_startup(dim):
+    """Build the default scene of dim and take one step; prints 'stepping' as soon as it has."""
+    t0 = time.perf_counter()
+    from .core.solver import Solver
+    from .scene import load_scene
+    from .scene.geometry import build_setup
+
+    scene = ROOT / "config" / ("dam_break_2d.yaml" if dim == 2 else "dam_break_3d.yaml")
+    s = Solver(build_setup(load_scene(scene)))
+    t1 = time.perf_counter()
+    s.step()
+    print("stepping", flush=True)
+    return {"imports_and_setup_s": t1 - t0, "first_step_s": time.perf_counter() - t1}
+
+
+def child_bandwidth():
+    """Fused triad a = b + s c (Numba, parallel) over 3 x 128 MiB: GB/s counting 24 bytes per element."""
+    import numba
+    from numba import njit, prange
+
+    @njit(parallel=True)
+    def triad(a, b, c, s):
+        for i in prange(a.shape[0]):
+            a[i] = b[i] + s * c[i]
+
+    n = 1 << 24
+    a, b, c = np.zeros(n), np.ones(n), np.full(n, 2.0)
+    res = {}
+    for threads in (1, 2):
+        numba.set_num_threads(threads)
+        triad(a, b, c, 3.0)
+        best = min(_timed(triad, a, b, c, 3.0) for _ in range(7))
+        res[f"triad_gb_s_{threads}_threads"] = 24 * n / best / 1e9
+    return res
+
+
+def _timed(f, *args):
+    t0 = time.perf_counter()
+    f(*args)
+    return time.perf_counter() - t0
+
+
+# --- bytes per particle-step (model) ------------------------------------------------------------------
+
+def streamed_bytes_per_particle_step(case):
+    """Bytes the passes of one step stream from memory per particle, counting each array a pass reads
+    or writes once (neighbour data gathered by the pair loops assumed cache-resident after the reorder,
+    as the particles are sorted by cell), plus the int32 neighbour indices of both rate evaluations."""
+    dim, nf, nb = case["dim"], case["fluid"], case["boundary"]
+    n = nf + nb
+    v = 8 * dim
+    eos = 40 * n  # rho in; P, P/rho^2, c, R out
+    fluid = nf * (24 + 2 * v + 5 * 8 + 3 * v + 2 * 8 + 2 * v + 7 * 8)  # ptr/split, own data, out, gathered
+    bnd = nb * (16 + 2 * v + 16 + 8)
+    pairs = 4 * case["threads_2"]["pairs_listed_per_particle"] * n
+    rates = 2 * (eos + fluid + bnd + pairs)
+    advance = nf * (9 * v + 5 * v) + n * (32 + 24)  # predictor (saves x^n, v^n) + corrector; densities
+    guard = n * (2 * v + 9)
+    return (rates + advance + guard) / n
+
+
+# --- orchestration ------------------------------------------------------------------------------------
+
+def _run_child(args, env=None, timeout=1800):
+    cmd = [sys.executable, "-m", "sph_ros.bench", "--child"] + args
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT,
+                       env={**os.environ, "PYTHONPATH": str(ROOT), **(env or {})})
+    if r.returncode != 0:
+        raise RuntimeError(f"bench child {' '.join(args)} failed:\n{r.stderr[-3000:]}")
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def _startup(dim):
+    """JIT compile with an empty cache, then a second process with the cache warm (spawn to stepping)."""
+    res = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "PYTHONPATH": str(ROOT), "NUMBA_CACHE_DIR": cache}
+        for label in ("cold", "warm"):
+            with tempfile.TemporaryFile("w+") as err:
+                t0 = time.perf_counter()
+                p = subprocess.Popen([sys.executable, "-m", "sph_ros.bench", "--child", "startup", "--case",
+                                      str(dim)], stdout=subprocess.PIPE, stderr=err, text=True, cwd=ROOT, env=env)
+                line = p.stdout.readline()
+                t_step = time.perf_counter() - t0
+                rest = p.stdout.read()
+                p.wait(timeout=600)
+                if p.returncode != 0 or line.strip() != "stepping":
+                    err.seek(0)
+                    raise RuntimeError(f"startup child failed:\n{err.read()[-3000:]}")
+            res[label] = {"spawn_to_stepping_s": t_step, **json.loads(rest.strip().splitlines()[-1])}
+    return res
+
+
+def _peer(python, dx, steps, threads):
+    """PySPH's 2D dam break at dx: (fluid, boundary, steps, solver-loop wall) or None."""
+    with tempfile.TemporaryDirectory() as d:
+        r = subprocess.run([python, str(PEER), "--dx", str(dx), "--max-steps", str(steps), "--openmp",
+                            "--disable-output", "-d", d], capture_output=True, text=True, timeout=1800,
+                           env={**os.environ, "OMP_NUM_THREADS": str(threads)})
+    m = re.search(r"Run took: ([0-9.eE+-]+) secs", r.stdout)
+    if r.returncode != 0 or not m:
+        raise RuntimeError(f"PySPH run failed:\n{(r.stdout + r.stderr)[-2000:]}")
+    info = json.loads(r.stderr.strip().splitlines()[-1])
+    n = info["fluid"] + info["boundary"]
+    wall = float(m.group(1))
+    return {"dx": dx, "threads": threads, "fluid": info["fluid"], "boundary": info["boundary"], "particles": n,
+            "steps": info["steps"], "wall_s": wall, "particle_steps_per_s": info["steps"] * n / wall,
+            "sim_time_s": info["t"]}
+
+
+def _peer_available(python):
+    if not python or not Path(python).exists():
+        return f"no PySPH interpreter at {python!r}" if python else "skipped (--peer-python '')"
+    r = subprocess.run([python, "-c", "import pysph"], capture_output=True, text=True)
+    return None if r.returncode == 0 else f"{python} cannot import pysph"
+
+
+def _load():
+    try:
+        return [float(x) for x in Path("/proc/loadavg").read_text().split()[:3]]
+    except OSError:
+        return None
+
+
+def run_bench(out, quick, peer_python):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    specs = QUICK if quick else FULL
+    result = {"command": "sph-ros bench" + (" --quick" if quick else "") + f" --out {out}",
+              "machine": {"cpus": os.cpu_count(), "processor": platform.processor() or platform.machine(),
+                          "python": platform.python_version()},
+              "load_before": _load(), "cases": [], "peer": None}
+    import numba
+
+    result["machine"]["numba"] = numba.__version__
+    print("memory bandwidth ...", flush=True)
+    result["bandwidth"] = _run_child(["bandwidth"])
+    print("JIT compile and warm start ...", flush=True)
+    result["startup"] = {f"{d}d": _startup(d) for d in (2, 3)}
+    for spec in {(d, dx, 1) for d, dx, _ in specs}:
+        print(f"flowing state {spec[0]}D at dx = {spec[1]} ...", flush=True)
+        _run_child(["prepare", "--case", json.dumps([*spec, str(out)])])
+    for spec in specs:
+        print(f"case {spec[0]}D dx = {spec[1] / spec[2]:.5g} ...", flush=True)
+        c = _run_child(["case", "--case", json.dumps([*spec, str(out), quick])])
+        c["bytes_per_particle_step"] = streamed_bytes_per_particle_step(c)
+        result["cases"].append(c)
+        _print_case(c)
+    why_not = _peer_available(peer_python)
+    if why_not:
+        result["peer"] = {"skipped": why_not}
+        print(f"PySPH peer: {why_not}", flush=True)
+    else:
+        runs = []
+        for c in [c for c in result["cases"] if c["dim"] == 2 and c["k"] in ((2,) if quick else (2, 4))]:
+            steps = max(10, int(PARTICLE_STEPS[2] * (0.05 if quick else 0.5) / c["particles"]))
+            for threads in (2, 1):
+                print(f"PySPH dx = {c['dx']:.5g}, {threads} thread(s) ...", flush=True)
+                pr = _peer(peer_python, c["dx"], steps, threads)
+                pr["ours_particles"] = c["particles"]
+                pr["ours_particle_steps_per_s"] = c[f"threads_{threads}"]["particle_steps_per_s"]
+                pr["ratio_ours_over_pysph"] = pr["ours_particle_steps_per_s"] / pr["particle_steps_per_s"]
+                runs.append(pr)
+        result["peer"] = {"code": "PySPH " + _peer_version(peer_python), "runs": runs}
+    result["load_after"] = _load()
+    (out / "bench.json").write_text(json.dumps(result, indent=2))
+    (out / "bench.md").write_text(markdown(result))
+    print(f"wrote {out / 'bench.json'} and {out / 'bench.md'}")
+    return result
+
+
+def _peer_version(python):
+    r = subprocess.run([python, "-c", "import pysph; print(pysph.__version__)"], capture_output=True, text=True)
+    return r.stdout.strip()
+
+
+def _print_case(c):
+    t2, t1 = c["threads_2"], c["threads_1"]
+    print(f"  {c['particles']} particles ({c['fluid']} fluid): {t2['particle_steps_per_s'] / 1e6:.2f} M "
+          f"particle-steps/s on 2 threads, {t1['particle_steps_per_s'] / 1e6:.2f} M on 1 "
+          f"({c['speedup_2_over_1']:.2f}x); {c['peak_rss_bytes'] / c['particles']:.0f} B/particle peak RSS",
+          flush=True)
+
+
+def markdown(r):
+    bw2 = r["bandwidth"]["triad_gb_s_2_threads"]
+    lines = [f"Command: `{r['command']}`; load average before {r['load_before']}, after {r['load_after']} "
+             f"({r['machine']['cpus']} CPUs, Numba {r['machine']['numba']}).", "",
+             f"Memory bandwidth (fused Numba triad, 24 B/element): {r['bandwidth']['triad_gb_s_1_threads']:.1f} GB/s "
+             f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
+             "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
+             "pairs/particle (listed, <2h) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
+             "B/particle-step (model) | share of bandwidth | peak RSS B/particle |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for c in r["cases"]:
+        t2, t1 = c["threads_2"], c["threads_1"]
+        bps = c["bytes_per_particle_step"]
+        lines.append(
+            f"| {c['dim']}D dx={c['dx']:.4g} | {c['particles']} ({c['fluid']}) | {t2['steps']} | {t2['wall_s']:.2f} | "
+            f"{t2['particle_steps_per_s'] / 1e6:.2f} | {t1['particle_steps_per_s'] / 1e6:.2f} | "
+            f"{c['speedup_2_over_1']:.2f} | {t2['pairs_listed_per_particle']:.1f}, "
+            f"{t2['pairs_within_2h_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
+            f"{t2['neighbour_builds']} | {1e9 / t2['particle_steps_per_s']:.0f} | {bps:.0f} | "
+            f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} |")
+    lines += ["", "Start-up (spawn to first step done; cold = empty Numba cache, so it includes the JIT compile):", ""]
+    for d, s in r["startup"].items():
+        lines.append(f"- {d}: cold {s['cold']['spawn_to_stepping_s']:.1f} s, warm {s['warm']['spawn_to_stepping_s']:.1f} s")
+    lines.append("")
+    p = r["peer"]
+    if p is None or "skipped" in p:
+        lines.append(f"PySPH peer: not run ({p['skipped'] if p else 'not requested'}).")
+    else:
+        lines += [f"Side by side, same run: {p['code']}, its dam_break_2d example (WCSPH, PEC integrator: one "
+                  "rate evaluation per step; ours evaluates twice), h and m from dx, started from its lattice.", "",
+                  "| dx | threads | PySPH particles | PySPH M particle-steps/s | ours particles | ours M particle-steps/s | "
+                  "ours / PySPH |", "| --- | --- | --- | --- | --- | --- | --- |"]
+        for q in p["runs"]:
+            lines.append(f"| {q['dx']:.4g} | {q['threads']} | {q['particles']} | {q['particle_steps_per_s'] / 1e6:.2f} | "
+                         f"{q['ours_particles']} | {q['ours_particle_steps_per_s'] / 1e6:.2f} | "
+                         f"{q['ratio_ours_over_pysph']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def child_main(kind, case):
+    if kind == "bandwidth":
+        return child_bandwidth()
+    if kind == "startup":
+        return child_startup(int(case))
+    spec = json.loads(case)
+    if kind == "prepare":
+        return child_prepare(tuple(spec[:3]), spec[3])
+    return child_case(tuple(spec[:3]), spec[3], spec[4])
+
+
+def main(args):
+    if args.child:
+        print(json.dumps(child_main(args.child, args.case)))
+        return 0
+    run_bench(args.out, args.quick, args.peer_python)
+    return 0
+
+
+if __name__ == "__main__":
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="sph-ros bench")
+    add_arguments(ap)
+    sys.exit(main(ap.parse_args()))

@@ -1,0 +1,45 @@
+"""`sph-ros controller [--ros-args ...]`: starts the example controller (sph_ros.node.controller).
+
+Kept apart from the node so that `sph-ros` lists its commands without importing rclpy."""
+import sys
+
+
+def add_arguments(p):
+    p.epilog = ("Parameters follow --ros-args, e.g. --ros-args -p signal:=solitary -p height:=0.08, "
+                "or -p scene:=config/wave_flume_deck_2d.yaml for the scene's own paddle signal.")
+
+
+def main(args):
+    from .. import ros_env
+
+    ros_env.apply_defaults()
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    from ..scene import SceneError
+    from .controller import ControllerNode, ParameterError
+
+    rclpy.init(args=["sph_ros_controller", *args.ros_args])
+    try:
+        node = ControllerNode()
+    except (SceneError, ParameterError) as e:
+        print(f"sph-ros controller: {e}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.get_logger().info(f"sent {node.sent} commands on {node.topic}")
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def console_main():
+    """`ros2 run sph_ros controller [--ros-args ...]` (the colcon console script)."""
+    from ..cli import main as cli_main
+
+    sys.exit(cli_main(["controller", *sys.argv[1:]]))

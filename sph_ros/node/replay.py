@@ -1,0 +1,150 @@
+"""`sph-ros replay LOG [--rate R] [--loop]`: republish a log onto its topics with its original timing
+(scaled by R) and /clock; `sph-ros replay LOG --to-rerun OUT.rrd`: convert a log to a Rerun recording.
+
+LOG is a rosbag2 folder (metadata.yaml + .mcap) or a run folder holding one as log/. A log cut off by
+a hard kill replays up to its last complete chunk. The CDR bytes are republished as they are (no
+decoding), each topic with the QoS the solver offers it (sensor-data for the particle cloud); if the
+log has no /clock, one is published at each message's log time."""
+import signal
+import sys
+import time
+from pathlib import Path
+
+from ..io import topics as tp
+from ..io.mcap_log import read_messages
+
+
+def add_arguments(p):
+    p.add_argument("log", help="log folder (metadata.yaml + .mcap) or a run folder containing log/")
+    p.add_argument("--rate", type=float, default=1.0, help="playback speed; 1 = the original timing (default)")
+    p.add_argument("--loop", action="store_true", help="start again at the end, until interrupted")
+    p.add_argument("--wait", type=float, default=1.0, metavar="S",
+                   help="wait up to S wall seconds for a subscriber on every topic before playing (default 1)")
+    p.add_argument("--to-rerun", metavar="OUT.rrd", help="write a Rerun recording instead of publishing")
+
+
+def log_folder(path):
+    path = Path(path)
+    if not (path / "metadata.yaml").is_file() and (path / "log" / "metadata.yaml").is_file():
+        path = path / "log"
+    if not list(path.glob("*.mcap")):
+        raise FileNotFoundError(f"{path} holds no .mcap log")
+    return path
+
+
+def logged_topics(folder):
+    """{topic: type} of every message in the log, in order of first appearance."""
+    topics = {}
+    for m in read_messages(folder):
+        topics.setdefault(m.topic, m.type_name)
+    return topics
+
+
+def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None):
+    """Publish the log's messages at log time / rate; returns the number published."""
+    from .. import ros_env
+
+    ros_env.apply_defaults()
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    from ..io import messages as msg
+    from .ros_types import message_class, qos_for
+
+    topics = logged_topics(folder)
+    clock_from_log = tp.CLOCK in topics
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node("sph_replay", context=ctx)
+    wanted = {**topics, tp.CLOCK: msg.TYPES["clock"]}
+    pubs = {t: node.create_publisher(message_class(typ), t, qos_for(t)) for t, typ in wanted.items()}
+    stop = []
+    old = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
+    end = time.perf_counter() + wait
+    while time.perf_counter() < end and not stop and not all(p.get_subscription_count() for p in pubs.values()):
+        time.sleep(0.05)
+    sent = 0
+    try:
+        while not stop:
+            wall0, t0 = time.perf_counter(), None
+            for m in read_messages(folder):
+                if stop:
+                    break
+                t0 = m.log_time if t0 is None else t0
+                delay = wall0 + (m.log_time - t0) * 1e-9 / rate - time.perf_counter()
+                if delay > 0:
+                    time.sleep(delay)
+                if not clock_from_log:
+                    pubs[tp.CLOCK].publish(msg.clock(m.log_time * 1e-9))
+                pubs[m.topic].publish(m.data)
+                sent += 1
+            if not loop:
+                break
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    return sent
+
+
+def to_rerun(folder, out):
+    """Write the log's particles and time series to a Rerun recording with the shipped layout, on the
+    sim_time timeline (the log time); returns {topic type: messages converted}."""
+    import numpy as np
+
+    from ..io import messages as msg
+    from ..io.rerun_log import RerunLog
+
+    dtypes = {v: k for k, v in msg._POINTFIELD_TYPES.items()}
+    counts = {}
+    with RerunLog(path=out, app_id="sph_ros_replay") as rr:
+        for m in read_messages(folder):
+            t, name = m.log_time * 1e-9, m.topic.rstrip("/").split("/")
+            kind = m.type_name.split("/")[-1]
+            if kind in ("Clock", "DiagnosticArray"):
+                continue
+            d = msg.decode(m.type_name, m.data)
+            if kind == "PointCloud2":
+                dt = np.dtype({"names": [f.name for f in d.fields], "offsets": [f.offset for f in d.fields],
+                               "formats": [dtypes[f.datatype] for f in d.fields], "itemsize": d.point_step})
+                c = np.frombuffer(bytes(d.data), dtype=dt, count=d.width * d.height)
+                pos = np.stack([c["x"], c["y"], c["z"]], axis=1)
+                speed = np.sqrt(c["vx"].astype(float) ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
+                kinds = c["kind"] if "kind" in c.dtype.names else np.zeros(len(c), np.uint8)
+                rr.particles(t, pos, speed, c["pressure"], kinds)
+            elif kind == "PointStamped":
+                rr.scalar(t, f"gauges/{name[-1]}", d.point.z)
+            elif kind == "Vector3Stamped":
+                rr.scalar(t, f"probes/{name[-1]}", [d.vector.x, d.vector.y, d.vector.z])
+            elif kind == "WrenchStamped":
+                f, q = d.wrench.force, d.wrench.torque
+                rr.scalar(t, f"forces/{name[-2]}/force", [f.x, f.y, f.z])
+                rr.scalar(t, f"forces/{name[-2]}/moment", [q.x, q.y, q.z])
+            elif kind == "JointState":
+                for i, joint in enumerate(d.name):
+                    rr.scalar(t, f"wavemaker/{joint}", [d.position[i], d.velocity[i], d.effort[i]])
+            elif kind == "Float64" and m.topic.endswith("/command"):
+                rr.scalar(t, f"wavemaker/{name[-2]}/command", d.data)
+            else:
+                continue
+            counts[m.type_name] = counts.get(m.type_name, 0) + 1
+    return counts
+
+
+def main(args):
+    try:
+        folder = log_folder(args.log)
+    except FileNotFoundError as e:
+        print(f"sph-ros replay: {e}", file=sys.stderr)
+        return 2
+    if args.to_rerun:
+        counts = to_rerun(folder, args.to_rerun)
+        print(f"{args.to_rerun}: " + ", ".join(f"{n} {k}" for k, n in counts.items()))
+        return 0
+    if not args.rate > 0:
+        print(f"sph-ros replay: --rate {args.rate!r}: expected a speed > 0", file=sys.stderr)
+        return 2
+    sent = republish(folder, args.rate, args.loop, args.wait)
+    print(f"replayed {sent} messages from {folder}")
+    return 0

@@ -1,0 +1,183 @@
+"""The rows of the stiff and extreme suite: a scene of config/stability/, the overrides that make
+the row, what it must do (stay stable, be caught by a named guard, or be refused at load) and, for
+the wavemaker rows, the external controller that drives the piston."""
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..scene import load_scene
+from ..scene.derived import stable_dt_limit
+
+SCENES = Path(__file__).resolve().parents[2] / "config" / "stability"
+
+STABLE = "stable"
+REFUSED = "refused"
+DENSITY = "density outside the allowed band"
+NON_FINITE = "non-finite state"
+BLOW_UP = (DENSITY, NON_FINITE)  # either guard may see an acoustic blow-up first
+
+
+@dataclass
+class Case:
+    name: str
+    group: str
+    scene: str  # file stem in config/stability/
+    what: str
+    expect: object  # STABLE, REFUSED, or a tuple of guard criteria that may catch it
+    quick: list = field(default_factory=list)  # overrides for --quick
+    full: list = field(default_factory=list)  # overrides for the full suite
+    both: list = field(default_factory=list)
+    dt_factor: float | None = None  # fixed dt as a multiple of the scene's stability limit
+    control: object = None  # f(solver, track) called before every step
+    settle: float = 0.0  # start of the window for speed and surface statistics (s)
+    sample_every: float | None = None  # sampling of speed and surface (s)
+    checks: tuple = ()  # (row key, upper bound on its absolute value, why that bound)
+    known: str = ""  # why a check fails today (the test expects that failure until it is fixed)
+
+    def scene_path(self):
+        return SCENES / f"{self.scene}.yaml"
+
+    def overrides(self, quick):
+        ov = list(self.both) + list(self.quick if quick else self.full)
+        if self.dt_factor is not None:
+            limit = stable_dt_limit(load_scene(self.scene_path(), ov + ["time.dt=null"]))
+            ov.append(f"time.dt={self.dt_factor * limit!r}")
+        return ov
+
+
+class StepCommands:
+    """An external controller sending set-points at 50 Hz that jump between rest and +-90% of the
+    stroke every second: the drive must follow within its velocity and acceleration limits."""
+
+    rate = 50.0
+
+    def __init__(self, levels=(0.0, 0.9, -0.9, 0.9, 0.0), hold=1.0, extra=()):
+        self.levels, self.hold, self.extra = levels, hold, extra
+        self.next = 0.0
+
+    def __call__(self, solver, track):
+        t = solver.t
+        if t < self.next:
+            return
+        self.next += 1.0 / self.rate
+        drive = solver.setup.drives[0]
+        k = min(int(t / self.hold), len(self.levels) - 1)
+        targets = [self.levels[k] * drive.stroke] + [x * drive.stroke for x in self.extra]
+        for target in targets:
+            reason = drive.command(target, t)
+            if reason:
+                track.rejected.append((t, reason))
+
+
+def at_limits():
+    """Bang-bang at exactly +-stroke every 0.4 s, with out-of-range, infinite and NaN commands in
+    between that the drive must reject (and keep its last valid target)."""
+    return StepCommands(levels=(1.0, -1.0) * 5, hold=0.4, extra=(1.5, math.inf, math.nan))
+
+
+def _hammer(k):
+    """Water hammer: an impact at speed U raises the density by at most U/c0; with U = 2 sqrt(g H), the
+    Ritter front speed, and 1.5 x for jets faster than the front, |rho/rho0 - 1| < 3 / k for c0 = k sqrt(g H)."""
+    return ("max_density_error", "<", 3.0 / k, f"water hammer U/c0 with U = 1.5 x 2 sqrt(gH), c0 = {k:g} sqrt(gH)")
+
+
+NO_LEAK = ("penetrations", "<", 1, "no fluid particle found past a wall, structure or piston face")
+PISTON_LEAK = ("fluid squeezed between the piston's lowest particles and the floor is dragged under the paddle "
+               "(found past the piston face, at z < 0)")
+
+
+def cases():
+    rows = []
+    for f in (10, 20, 40, 80):
+        rows.append(Case(f"c0 = {f} sqrt(gH)", "stiff equation of state", "dam_break",
+                         f"dam break, variable dt (CFL 0.2), c0 = {f} sqrt(g H)", STABLE,
+                         both=[f"physics.c0_factor={f}"], full=["resolution.dx=0.0073"],
+                         checks=(_hammer(f), NO_LEAK)))
+    for f, expect in ((0.5, STABLE), (1.0, STABLE), (1.5, BLOW_UP), (2.0, BLOW_UP), (3.0, BLOW_UP)):
+        rows.append(Case(f"dt = {f:g} x limit", "fixed dt sweep", "dam_break",
+                         f"dam break, fixed dt = {f:g} x the load-time limit 0.4 h/c0 (allow_unstable_dt)", expect,
+                         both=["time.allow_unstable_dt=true"], dt_factor=f,
+                         checks=(_hammer(10),) if expect == STABLE else ()))
+    rows.append(Case("dt = 1.5 x limit, not allowed", "fixed dt sweep", "dam_break",
+                     "dam break, fixed dt above the limit without allow_unstable_dt", REFUSED, dt_factor=1.5))
+    rest = (("max_speed_over_sqrt_gH", "<", 0.01, "spurious speeds below 1% of sqrt(g H), the issue's criterion"),
+            ("surface_drift", "<", 0.002, "surface within 2 mm = 1% of H = 0.1 dx of where it started"),
+            ("max_density_error", "<", 0.02, "hydrostatic compression g H / c0^2 = 1%, twice that"))
+    for f, expect in ((1.0, STABLE), (1.5, BLOW_UP)):
+        rows.append(Case(f"still water, dt = {f:g} x limit", "fixed dt sweep", "still_water",
+                         f"still water 10 s, fixed dt = {f:g} x the load-time limit", expect,
+                         both=["time.allow_unstable_dt=true"], dt_factor=f,
+                         checks=rest[2:] if expect == STABLE else ()))
+    for r in (1.0, 1.3, 1.5, 2.0):
+        rows.append(Case(f"h/dx = {r:g}", "resolution", "dam_break", f"dam break, h = {r:g} dx", STABLE,
+                         both=[f"resolution.h_over_dx={r}"], checks=(_hammer(10), NO_LEAK)))
+    rows.append(Case("coarse L/10", "resolution", "dam_break", "dam break, dx = L/10 = 14.6 mm", STABLE,
+                     both=["resolution.dx=0.0146"], checks=(_hammer(10), NO_LEAK)))
+    rows.append(Case("fine L/20", "resolution", "dam_break", "dam break, dx = L/20 = 7.3 mm", STABLE,
+                     quick=["resolution.dx=0.0073"], full=["resolution.dx=0.00365"],
+                     checks=(_hammer(10), NO_LEAK)))
+    for name, scene in (("onto a wall", "tall_dam_break_wall"), ("onto a column", "tall_dam_break_column")):
+        rows.append(Case(f"H = 0.6 m {name}", "violent impact", scene, f"tall dam break {name}", STABLE,
+                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK)))
+    for d in ("molteni", "fourtakas"):
+        rows.append(Case(f"onto a wall, delta-SPH {d}", "stabilisers", "tall_dam_break_wall",
+                         f"tall dam break onto a wall, density diffusion delta = 0.1 ({d})", STABLE,
+                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK),
+                         both=["physics.density_diffusion=0.1", f"physics.diffusion_variant={d}"]))
+    rows.append(Case("onto a wall, tensile correction", "stabilisers", "tall_dam_break_wall",
+                     "tall dam break onto a wall with the Monaghan (2000) tensile correction", STABLE,
+                     full=["resolution.dx=0.01"], both=["physics.tensile_correction=true"],
+                     checks=(_hammer(10), NO_LEAK),
+                     known="the correction's extra repulsion raises the impact compression to ~31% (30% bound; 21% "
+                           "without it); on an earlier core a splashing particle fell below 0.5 rho0 at t = 0.95 s"))
+    deck = "structures=[{name: deck, min: [1.2, 0.22], max: [1.5, 0.24], density_relaxation: %s}]"
+    for relax in ("false", "true"):
+        on = "on" if relax == "true" else "off"
+        rows.append(Case(f"deck, relaxation {on}", "stabilisers", "wave_flume",
+                         f"waves of amplitude ~ depth slamming a 2 cm deck 2 cm above still water, deck density "
+                         f"relaxation (seed eq. 18) {on}", STABLE, quick=["time.t_end=3.0"], both=[deck % relax],
+                         checks=(("penetrations_deck", "<", 1, "no fluid particle passes into the deck"),),
+                         known="the 2 cm deck is a single row of boundary particles at dx = 2 cm and slamming "
+                               "waves push particles into it" + ("" if relax == "false" else
+                               "; relaxed to the density of the water around it, it pushes back no harder than "
+                               "water, and more get in")))
+    rows.append(Case("deck, stop on penetration", "stabilisers", "wave_flume",
+                     "the relaxed deck with guards.max_penetrations = 0: the run stops at the first particle found "
+                     "past any face", ("boundary penetration",), quick=["time.t_end=3.0"],
+                     both=[deck % "true", "guards.max_penetrations=0"]))
+    rows.append(Case("amplitude 0.9 depth", "extreme wavemaker", "wave_flume",
+                     "sine, amplitude 0.18 m in 0.2 m of water, T = 2 s", STABLE, quick=["time.t_end=3.0"],
+                     checks=(NO_LEAK,), known=PISTON_LEAK))
+    rows.append(Case("abrupt command steps", "extreme wavemaker", "wave_flume",
+                     "external set-points jumping 0 -> +0.9 -> -0.9 -> +0.9 -> 0 x stroke, 50 Hz", STABLE,
+                     both=["wavemakers[0].script={kind: none}", "time.t_end=5.0"], control=StepCommands(),
+                     checks=(NO_LEAK,), known=PISTON_LEAK))
+    rows.append(Case("commands at the limits", "extreme wavemaker", "wave_flume",
+                     "bang-bang at +-stroke every 0.4 s, at 1 m/s and 10 m/s^2, plus out-of-range, inf and NaN "
+                     "commands", STABLE, both=["wavemakers[0].script={kind: none}"], control=at_limits(),
+                     checks=(("commands_rejected", ">", 0, "out-of-range, inf and NaN set-points are refused"),)))
+    speed_known = ("spurious speeds reach 1.2-1.5% of sqrt(gH) (dx = 20 and 12.5 mm): a few particles near the "
+                   "walls in the first 0.1 s, later in the interior, as the lattice rearranges")
+    rows.append(Case("still water 10 s", "long rest", "still_water",
+                     "0.2 m of still water for 10 s: speed < 1% sqrt(gH), surface fixed", STABLE,
+                     full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=speed_known))
+    for d in ("fourtakas", "molteni"):
+        rows.append(Case(f"still water, delta-SPH {d}", "long rest", "still_water",
+                         f"still water with {d} density diffusion, delta = 0.1", STABLE,
+                         full=["resolution.dx=0.01"], sample_every=0.01, checks=rest[:2],
+                         known=speed_known if d == "fourtakas" else
+                         "the Molteni & Colagrossi term diffuses the hydrostatic density gradient itself (the "
+                         "reason for the Fourtakas et al. 2019 variant): the water sinks and circulates",
+                         both=["physics.density_diffusion=0.1", f"physics.diffusion_variant={d}"]))
+    rows.append(Case("1 cm wet bed", "thin layers", "wet_bed", "column onto a 1 cm wet bed, two particles deep",
+                     STABLE, checks=(_hammer(10), NO_LEAK)))
+    rows.append(Case("1 cm wet bed, 3D", "thin layers", "wet_bed_3d",
+                     "3D slice of the seed's 3D case: column onto a 1 cm wet bed, one particle deep", STABLE,
+                     full=["resolution.dx=0.005"], checks=(_hammer(10), NO_LEAK)))
+    rows.append(Case("dry bed", "thin layers", "dry_bed", "column onto a dry bed", STABLE,
+                     checks=(_hammer(10), NO_LEAK)))
+    rows.append(Case("open tank (no side walls)", "thin layers", "dry_bed",
+                     "column on a floor with no side walls: the water runs off the ends and leaves the domain",
+                     STABLE, both=["tank.walls=[bottom]", "time.t_end=1.0"],
+                     checks=(("particles_lost", ">", 0, "water leaving the domain is removed and counted"),)))
+    return rows

@@ -1,0 +1,253 @@
+"""The validation cases: each names its scene, the resolutions it runs at, what it tracks during the
+run, and how its error against the reference is computed (the metric is stated in `metrics`).
+
+A case's `evaluate(scene, records, tracks)` returns {"errors": {metric: value}, "values": {...},
+"curves": [...]}: errors are dimensionless (relative) unless the metric's name says otherwise, the
+first metric listed is the case's headline error, and curves are what its plot shows.
+"""
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import metrics as mt
+from . import references as ref
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = Path(__file__).resolve().parent / "scenes"
+
+
+@dataclass
+class Case:
+    name: str
+    title: str
+    scene: Path
+    reference: str
+    metrics: dict  # metric name -> how it is computed
+    quick: list  # dx of the --quick runs
+    full: list  # dx of the full report
+    t_end_quick: float
+    t_end_full: float
+    seed: str = ""  # what the seed reports for this case, if anything
+    extra_overrides: object = None  # dx -> list of "key=value" beyond resolution.dx
+    track: object = None  # (scene, solver) -> float, recorded with every measurement sample
+    evaluate: object = None
+    labels: dict = field(default_factory=dict)  # dx -> label of the resolution
+
+    def overrides(self, dx):
+        return [f"resolution.dx={dx:.6g}"] + (self.extra_overrides(dx) if self.extra_overrides else [])
+
+
+# --- hydrostatics ------------------------------------------------------------------------------
+def _hydrostatic(scene, records, tracks):
+    rho0, g = scene["physics"]["rho0"], scene["physics"]["gravity"]
+    H = scene["fluid"][0]["max"][1]
+    t_end = records[-1]["t"]
+    t0 = 0.5 * t_end
+    t, fx = mt.series(records, "structures", "wall", 0, 0)
+    _, fz = mt.series(records, "structures", "box", 0, 2)
+    box = scene["structures"][1]
+    f_wall = 0.5 * rho0 * g * H * H
+    f_box = -rho0 * g * (H - box["max"][1]) * (box["max"][0] - box["min"][0])
+    p_err = []
+    for pp in scene["measurements"]["pressure_probes"]:
+        _, p = mt.series(records, "pressure_probes", pp["name"])
+        exact = ref.hydrostatic_pressure(rho0, g, H - pp["point"][1])
+        p_err.append(mt.window_mean(t, p, t0, t_end) / exact - 1.0)
+    eta = [mt.window_mean(t, mt.series(records, "gauges", gg["name"], 2)[1], t0, t_end)
+           for gg in scene["measurements"]["gauges"]]
+    fx_mean, fz_mean = mt.window_mean(t, fx, t0, t_end), mt.window_mean(t, fz, t0, t_end)
+    return {"errors": {"wall_force": abs(fx_mean / f_wall - 1.0), "box_force": abs(fz_mean / f_box - 1.0),
+                       "pressure_rms": mt.rms(p_err), "surface_m": float(np.max(np.abs(eta)))},
+            "values": {"wall_force_N_per_m": fx_mean, "wall_force_exact": f_wall, "box_force_N_per_m": fz_mean,
+                       "box_force_exact": f_box, "pressure_rel_errors": p_err, "gauge_eta_m": eta},
+            "curves": {"xlabel": "t [s]", "ylabel": "F / F_exact",
+                       "lines": [("wall F_x", t.tolist(), (fx / f_wall).tolist()),
+                                 ("box F_z", t.tolist(), (fz / f_box).tolist())], "refs": [("exact", [0, t_end], [1, 1])]}}
+
+
+# --- dam break ----------------------------------------------------------------------------------
+DAM_L = 0.146  # column width of config/dam_break_2d.yaml (height 2 L)
+DAM_TANK = 2.2  # m: the scene's 0.8 m tank lengthened so the front runs to Z = 14 (Martin & Moyce's range)
+
+
+def _front(scene, solver):
+    """Surge front: largest x of the fluid within 3 dx of the bed (a splash above it is not the front)."""
+    pos, _, _ = solver.fluid()
+    low = pos[:, -1] < 3.0 * solver.setup.dp
+    return float(pos[low, 0].max()) if low.any() else float("nan")
+
+
+def _dam_break(scene, records, tracks):
+    g = scene["physics"]["gravity"]
+    t = np.array([tt for tt, _ in tracks])
+    x = np.array([v for _, v in tracks])
+    T, Z = t * math.sqrt(2 * g / DAM_L), x / DAM_L
+    z_wall = 0.95 * scene["tank"]["max"][0] / DAM_L  # before the surge reaches the far wall
+    reach = T[np.nonzero(Z >= z_wall)[0][0]] if (Z >= z_wall).any() else T[-1]
+    errors, refs = {}, []
+    for name, (tr, zr) in ref.dam_break_fronts().items():
+        sel = (tr <= reach) & (zr < z_wall)
+        errors[f"front_rms_{name}"] = mt.rms(np.interp(tr[sel], T, Z) - zr[sel]) if sel.any() else float("nan")
+        refs.append((name, tr.tolist(), zr.tolist()))
+    # Ritter: dZ/dT = 2 sqrt(g 2L) / sqrt(2 g L) = 2, fitted once the front runs freely (Z >= 4).
+    speed = mt.linear_speed(T[T <= reach], Z[T <= reach], 4.0, z_wall)
+    ritter = ref.ritter_front_speed(g, 2 * DAM_L) / math.sqrt(2 * g * DAM_L)
+    errors["front_speed_vs_ritter"] = abs(speed / ritter - 1.0)
+    order = ["front_rms_koshizuka_oka_1996", "front_rms_martin_moyce_1952_a2.25in",
+             "front_rms_martin_moyce_1952_a1.125in", "front_speed_vs_ritter"]
+    return {"errors": {k: errors[k] for k in order},
+            "values": {"front_speed_dZdT": speed, "ritter_dZdT": ritter,
+                       "front_speed_m_per_s": speed * math.sqrt(2 * g * DAM_L),
+                       "ritter_m_per_s": ref.ritter_front_speed(g, 2 * DAM_L)},
+            "curves": {"xlabel": "T = t sqrt(2g/L)", "ylabel": "Z = x_front / L",
+                       "lines": [("SPH", T.tolist(), Z.tolist())],
+                       "refs": refs + [("Ritter 2 sqrt(g 2L)", [0.0, reach], [1.0, 1.0 + ritter * reach])]}}
+
+
+# --- piston wavemaker ---------------------------------------------------------------------------
+WAVE_WINDOW = (3.5, 6.0)
+
+
+def _piston_wave(scene, records, tracks):
+    script = scene["wavemakers"][0]["script"]
+    depth = scene["fluid"][0]["max"][1]
+    target = ref.biesel_height_over_stroke(script["period"], depth, scene["physics"]["gravity"])
+    ratios, lines = {}, []
+    for gg in scene["measurements"]["gauges"]:
+        t, eta = mt.series(records, "gauges", gg["name"], 2)
+        ratios[gg["name"]] = mt.harmonic_height(t, eta, script["period"], *WAVE_WINDOW) / script["stroke"]
+        lines.append((f"gauge x = {gg['x']} m", t.tolist(), (eta / script["stroke"]).tolist()))
+    errs = [abs(r / target - 1.0) for r in ratios.values()]
+    return {"errors": {"height_over_stroke": float(np.mean(errs))},
+            "values": {"biesel_H_over_S": target, "measured_H_over_S": ratios},
+            "curves": {"xlabel": "t [s]", "ylabel": "eta / S",
+                       "lines": lines, "refs": [("Biesel +-H/2S", list(WAVE_WINDOW), [0.5 * target] * 2),
+                                                ("", list(WAVE_WINDOW), [-0.5 * target] * 2)]}}
+
+
+# --- large wave over the deck -------------------------------------------------------------------
+DECK_FIT = (0.1, 0.5)  # the front speed is fitted while the front crosses this part of the deck's length
+
+def _deck_front(scene, solver):
+    """Front of the green water: largest x of the fluid above the deck's top over its length."""
+    sc = scene["structures"][0]
+    pos, _, _ = solver.fluid()
+    on = (pos[:, -1] > sc["max"][-1]) & (pos[:, 0] >= sc["min"][0]) & (pos[:, 0] <= sc["max"][0])
+    return float(pos[on, 0].max()) if on.any() else float("nan")
+
+
+def _deck(scene, records, tracks):
+    g = scene["physics"]["gravity"]
+    deck = scene["structures"][0]
+    still = scene["fluid"][0]["max"][-1]
+    t, eta = mt.series(records, "gauges", "deck_front", 2)
+    h0 = float(np.nanmax(eta + still - deck["max"][-1])) if np.isfinite(eta).any() else float("nan")
+    tt = np.array([a for a, _ in tracks])
+    xf = np.array([b for _, b in tracks])
+    length = deck["max"][0] - deck["min"][0]
+    speed = mt.linear_speed(tt, xf, deck["min"][0] + DECK_FIT[0] * length, deck["min"][0] + DECK_FIT[1] * length)
+    dam = ref.ritter_front_speed(g, h0) if h0 > 0 else float("nan")
+    return {"errors": {"front_speed_vs_2sqrt_gH0": abs(speed / dam - 1.0)},
+            "values": {"front_speed_m_per_s": speed, "H0_m": h0, "dam_break_speed_m_per_s": dam,
+                       "seed_front_speed_m_per_s": 2.99, "seed_dam_break_speed_m_per_s": 2.88},
+            "curves": {"xlabel": "t [s]", "ylabel": "x of the green-water front [m]",
+                       "lines": [("SPH front on the deck", tt.tolist(), xf.tolist())], "refs": []}}
+
+
+# --- Yeh & Petroff ------------------------------------------------------------------------------
+FORCE_RISE = 0.1  # the force series are aligned where F_x first reaches 10 % of the reference peak
+PLATEAU = (0.15, 0.45)  # the plateau window, seconds after that rise
+U_ARRIVAL = 0.5  # the velocity series are aligned where u first reaches 0.5 m/s at the probe
+U_WINDOW = 0.62  # the first block of the digitized velocity (data resume only at 0.87 s)
+SMOOTH = 0.05  # s: moving average of the simulated force (it rings at the acoustic period) before it is read
+
+
+def _yeh_petroff(scene, records, tracks):
+    (tf, fr), (tu, ur) = ref.yeh_petroff()
+    t, fx = mt.series(records, "structures", "column", 0, 0)
+    _, u = mt.series(records, "probes", "ldv", 0)
+    fs = mt.running_mean(t, fx, SMOOTH)
+    peak_ref = float(fr.max())
+    rise_ref = mt.first_crossing(tf, fr, FORCE_RISE * peak_ref)
+    rise = mt.first_crossing(t, fs, FORCE_RISE * peak_ref)
+    shift = rise_ref - rise
+    ta = t + shift
+    near = (ta >= rise_ref) & (ta <= rise_ref + 0.3)
+    peak = float(np.max(fs[near])) if near.any() else float("nan")
+    plateau_ref = mt.window_mean(tf, fr, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
+    plateau = mt.window_mean(ta, fs, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
+    arrive = mt.first_crossing(t, u, U_ARRIVAL)
+    ushift = float(tu[0]) - arrive
+    sel = tu <= U_WINDOW
+    uu = np.interp(tu[sel], t + ushift, np.nan_to_num(u))
+    errors = {"peak_force": abs(peak / peak_ref - 1.0), "plateau_force": abs(plateau / plateau_ref - 1.0),
+              "velocity_rms": mt.rms(uu - ur[sel]) / float(np.mean(ur[sel]))}
+    return {"errors": errors,
+            "values": {"peak_force_N": peak, "peak_force_ref_N": peak_ref, "plateau_force_N": plateau,
+                       "plateau_force_ref_N": plateau_ref, "force_shift_s": shift, "velocity_shift_s": ushift,
+                       "force_rise_sim_s": rise},
+            "curves": {"xlabel": "t [s], reference time origin (aligned)", "ylabel": "F_x [N]  |  10 u [m/s]",
+                       "lines": [("SPH F_x (0.05 s mean)", ta.tolist(), fs.tolist()),
+                                 ("SPH 10 u", (t + ushift).tolist(), (10 * np.nan_to_num(u)).tolist())],
+                       "refs": [("Yeh & Petroff F_x", tf.tolist(), fr.tolist()),
+                                ("Yeh & Petroff 10 u", tu.tolist(), (10 * ur).tolist())]}}
+
+
+CASES = [
+    Case("hydrostatic_2d", "Hydrostatics: wall and submerged-box forces, pressure, surface",
+         SCENES / "hydrostatic_2d.yaml", "rho0 g (H - z); F = rho0 g H^2/2 on the wall; rho0 g (H - 0.1) 0.2 on the box",
+         {"wall_force": "|mean F_x / (rho0 g H^2/2) - 1| over the second half of the run",
+          "box_force": "|mean F_z / (-rho0 g (H - 0.1) 0.2) - 1| over the second half",
+          "pressure_rms": "RMS over the 3 probes of mean P / rho0 g (H - z) - 1, second half",
+          "surface_m": "largest |mean eta| of the 2 gauges, second half [m]"},
+         quick=[0.05, 0.025, 0.0125], full=[0.05, 0.025, 0.0125, 0.00625], t_end_quick=0.5, t_end_full=1.0,
+         evaluate=_hydrostatic),
+    Case("dam_break_2d", "2D dam break on a dry bed, column L x 2L, L = 0.146 m, tank 2.2 m",
+         ROOT / "config" / "dam_break_2d.yaml",
+         "Koshizuka & Oka (1996) and Martin & Moyce (1952) fronts; Ritter's front speed 2 sqrt(g H0)",
+         {"front_rms_koshizuka_oka_1996": "RMS of Z_SPH(T) - Z_exp(T) over the experiment's points before the surge "
+                                          "reaches 95 % of the tank (Z = x/L, T = t sqrt(2g/L); in units of L)",
+          "front_rms_martin_moyce_1952_a2.25in": "same, Martin & Moyce a = 2.25 in",
+          "front_rms_martin_moyce_1952_a1.125in": "same, Martin & Moyce a = 1.125 in",
+          "front_speed_vs_ritter": "|dZ/dT / 2 - 1|, dZ/dT fitted while 4 <= Z <= 95 % of the tank "
+                                   "(Martin & Moyce run at 1.74, 13 % below Ritter)"},
+         quick=[DAM_L / 10, DAM_L / 15, DAM_L / 20], full=[DAM_L / 20, DAM_L / 30, DAM_L / 40],
+         t_end_quick=0.8, t_end_full=0.8, track=_front, evaluate=_dam_break,
+         extra_overrides=lambda dx: [f"tank.max[0]={DAM_TANK}"],
+         labels={DAM_L / n: f"L/{n}" for n in (10, 15, 20, 40, 80)}),
+    Case("piston_wave_2d", "Small-amplitude piston waves against Biesel's transfer function",
+         SCENES / "piston_wave_2d.yaml", "H/S = 2 (cosh 2kh - 1)/(sinh 2kh + 2kh) = 1.299 (kh = 1.373)",
+         {"height_over_stroke": "mean over 3 gauges of |H/S / Biesel - 1|, H = 2 x the amplitude of the "
+                                "least-squares harmonic at the paddle period over 3.5 s <= t <= 6 s"},
+         quick=[0.05, 0.04, 0.03], full=[0.03, 0.02, 0.015], t_end_quick=6.0, t_end_full=6.0,
+         evaluate=_piston_wave),
+    Case("large_wave_deck_2d", "Large wave over a deck: green-water front speed",
+         ROOT / "config" / "seed" / "large_wave_deck_2d.yaml",
+         "dam-break front speed 2 sqrt(g H0), H0 the largest water height over the deck's front edge",
+         {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U fitted while the front crosses 10-50 % of the "
+                                      "deck; the seed's own: 2.99/2.88 - 1 = 0.038"},
+         quick=[0.06, 0.05, 0.04], full=[0.04, 0.03, 0.02], t_end_quick=3.5, t_end_full=3.5,
+         seed="front speed 2.99 +/- 0.06 m/s against the dam-break value 2.88 +/- 0.07 m/s",
+         track=_deck_front, evaluate=_deck),
+    Case("yeh_petroff_dry_3d", "3D dam break onto a tall column (Yeh & Petroff), dry bed",
+         ROOT / "config" / "seed" / "yeh_petroff_dry_3d.yaml",
+         "Yeh & Petroff force on the column and velocity at the probe (digitized, Raad & Bidoae 2005)",
+         {"peak_force": "|F_peak / 33.1 N - 1|, F_x smoothed over 0.05 s, series aligned where F_x first "
+                        "reaches 3.3 N (10 % of the reference peak)",
+          "plateau_force": "|mean F_x / mean F_ref - 1| over 0.15-0.45 s after that rise",
+          "velocity_rms": "RMS of u_SPH - u_exp over the first 0.62 s of data / their mean, aligned where u "
+                          "first reaches 0.5 m/s"},
+         quick=[0.05, 0.04, 0.03], full=[0.04, 0.03, 0.0225], t_end_quick=0.9, t_end_full=1.0,
+         seed="force and velocity curves in close agreement with the experiment (figures only)",
+         extra_overrides=lambda dx: [f"structures[0].dx={dx / 2:.6g}"], evaluate=_yeh_petroff),
+]
+
+
+def by_name(names):
+    known = {c.name: c for c in CASES}
+    bad = [n for n in names if n not in known]
+    if bad:
+        raise ValueError(f"unknown case(s) {', '.join(bad)}; one of {', '.join(known)}")
+    return [known[n] for n in names]

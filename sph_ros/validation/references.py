@@ -1,0 +1,82 @@
+"""The references the validation compares with: the shipped experimental series (../shared/reference)
+and the analytical answers (hydrostatics, Ritter's dam break, linear wavemaker theory)."""
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+# ../shared/reference from the project root; SPH_ROS_REFERENCE_DIR points elsewhere.
+DEFAULT_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "reference"
+
+
+def reference_dir():
+    d = Path(os.environ.get("SPH_ROS_REFERENCE_DIR", DEFAULT_DIR))
+    if not d.is_dir():
+        raise FileNotFoundError(f"reference data folder {d} does not exist (set SPH_ROS_REFERENCE_DIR)")
+    return d
+
+
+def read_csv(name):
+    """Columns of a reference CSV (commented header lines skipped) as {column: array}; text columns
+    stay strings."""
+    lines = [ln for ln in (reference_dir() / name).read_text().splitlines() if ln and not ln.startswith("#")]
+    head = lines[0].split(",")
+    rows = [ln.split(",") for ln in lines[1:]]
+    out = {}
+    for k, col in enumerate(head):
+        vals = [r[k] for r in rows]
+        try:
+            out[col] = np.array([float(v) for v in vals])
+        except ValueError:
+            out[col] = np.array(vals)
+    return out
+
+
+def dam_break_fronts():
+    """{series name: (T, Z)}: surge front Z = x/L against T = t sqrt(2 g / L), column L x 2L."""
+    ko = read_csv("koshizuka_oka_1996_front.csv")
+    mm = read_csv("martin_moyce_1952_front.csv")
+    out = {"koshizuka_oka_1996": (ko["T"], ko["Z"])}
+    for s in np.unique(mm["series"]):
+        sel = mm["series"] == s
+        out[f"martin_moyce_1952_{s}"] = (mm["T"][sel], mm["Z"][sel])
+    return out
+
+
+def yeh_petroff():
+    """(t, F_x) of the net force on the column and (t, u) at the velocity probe, time origins as
+    digitized (not the gate opening)."""
+    f = read_csv("yeh_petroff_force.csv")
+    u = read_csv("yeh_petroff_velocity.csv")
+    return (f["t_s"], f["Fx_N"]), (u["t_s"], u["u_m_per_s"])
+
+
+def hydrostatic_pressure(rho0, g, depth):
+    """P = rho0 g (H - z)."""
+    return rho0 * g * np.asarray(depth)
+
+
+def ritter_front_speed(g, h0):
+    """Front speed of the dry-bed dam break, 2 sqrt(g H0) (Ritter 1892)."""
+    return 2.0 * math.sqrt(g * h0)
+
+
+def wavenumber(period, depth, g):
+    """k from the linear dispersion relation omega^2 = g k tanh(k h), by Newton's method."""
+    omega2 = (2 * math.pi / period) ** 2
+    k = omega2 / g / math.sqrt(math.tanh(omega2 * depth / g))  # Eckart's approximation to start
+    for _ in range(50):
+        t = math.tanh(k * depth)
+        f = g * k * t - omega2
+        k -= f / (g * t + g * k * depth * (1 - t * t))
+        if abs(f) < 1e-12 * omega2:
+            break
+    return k
+
+
+def biesel_height_over_stroke(period, depth, g):
+    """Piston wavemaker, linear theory (Biesel & Suquet 1951; Madsen 1971):
+    H/S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh)."""
+    kh2 = 2 * wavenumber(period, depth, g) * depth
+    return 2 * (math.cosh(kh2) - 1) / (math.sinh(kh2) + kh2)

@@ -1,0 +1,55 @@
+"""One validation run: a case's scene at one resolution, its measurements, its cost, its errors."""
+import math
+import time
+import traceback
+
+from ..core.solver import BlowUp
+from ..scene import load_scene
+from ..simulation import Simulation
+
+QUIET = ["output.mcap=false", "output.rerun=false"]  # the report needs the records, not the log files
+
+
+def run_case(case, dx, out_dir, quick):
+    """Run `case` at spacing dx into out_dir; returns the result row (errors NaN if the run failed)."""
+    t_end = case.t_end_quick if quick else case.t_end_full
+    overrides = case.overrides(dx) + QUIET + [f"time.t_end={t_end}"]
+    scene = load_scene(case.scene, overrides)
+    wall0 = time.perf_counter()
+    sim = Simulation(scene, out_dir)
+    tracks = []
+    status, reason = "ok", ""
+
+    def track():
+        if case.track:
+            tracks.append((sim.t, case.track(scene, sim.solver)))
+
+    track()
+    try:
+        while sim.t < t_end - 1e-12:
+            n = len(sim.records)
+            sim.step()
+            if len(sim.records) > n:
+                track()
+    except BlowUp as e:
+        status, reason = "unstable", str(e)
+    wall = time.perf_counter() - wall0
+    summary = sim.close("unstable" if status != "ok" else None, reason)
+    row = {"case": case.name, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"), "overrides": overrides,
+           "status": summary["verdict"], "reason": summary["reason"],
+           "particles": summary["particles"]["fluid"] + summary["particles"]["boundary"],
+           "fluid_particles": summary["particles"]["fluid"], "steps": summary["steps"],
+           "sim_time_s": summary["sim_time_s"], "wall_time_s": wall - (summary["compile_s"] or 0.0),
+           "solver_wall_s": summary["wall_time_s"],
+           "compile_s": summary["compile_s"], "particle_steps_per_s": summary["particle_steps_per_s"],
+           "threads": summary["threads"], "out": str(out_dir)}
+    try:
+        ev = case.evaluate(scene, sim.records, tracks)
+    except Exception as e:  # a failed run may leave too few records to evaluate
+        ev = {"errors": {k: math.nan for k in case.metrics}, "values": {}, "curves": None,
+              "evaluation_error": "".join(traceback.format_exception_only(e)).strip()}
+    row["errors"] = ev["errors"]
+    row["values"] = ev["values"]
+    if "evaluation_error" in ev:
+        row["evaluation_error"] = ev["evaluation_error"]
+    return row, ev.get("curves")

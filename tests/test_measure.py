@@ -1,0 +1,146 @@
+"""Measurements against cases with a known answer: water at rest started from the hydrostatic density
+(seed eq. 17), so that the exact pressure field is rho0 g (H - z), and a uniform flow imposed on it.
+Nothing is time-stepped: these test the measurement, not the solver (the validation runs do that)."""
+import numpy as np
+import pytest
+
+from sph_ros.core.particles import STRUCTURE
+from sph_ros.core.solver import Solver
+from sph_ros.measure import Measurements
+from sph_ros.scene import load_scene
+from sph_ros.scene.geometry import build_setup
+
+RHO, G = 1000.0, 9.81
+H = 0.5  # water depth, a multiple of every dx used here
+
+
+def still_tank(dx, structures=(), wavemakers=(), gauges=(), probes=(), pressure=(), dim=2):
+    lo, hi = ([0.0, 0.0], [1.1, 0.7]) if dim == 2 else ([0.0, 0.0, 0.0], [0.6, 0.3, 0.7])
+    fluid_hi = [1.0, H] if dim == 2 else [0.6, 0.3, H]
+    scene = {"name": "still", "dimensions": dim, "resolution": {"dx": dx, "h_over_dx": 1.3},
+             "time": {"t_end": 1.0}, "tank": {"min": lo, "max": hi, "walls": ["bottom", "left"] if dim == 2 else
+                                                ["bottom", "left", "right", "front", "back"]},
+             "fluid": [{"min": list(lo), "max": fluid_hi}], "structures": list(structures),
+             "wavemakers": list(wavemakers),
+             "measurements": {"gauges": list(gauges), "probes": list(probes), "pressure_probes": list(pressure)},
+             "output": {"mcap": False, "rerun": False}}
+    if wavemakers:
+        scene["tank"]["min"][0] = -0.3
+        scene["fluid"][0]["min"][0] = -0.3
+    sc = load_scene(scene)
+    solver = Solver(build_setup(sc))
+    return sc, solver, Measurements(sc, solver)
+
+
+WALL = {"name": "wall", "min": [1.0, 0.0], "max": [1.1, 0.7], "reference_point": [1.0, 0.0]}
+BOX = {"name": "box", "min": [0.4, 0.0], "max": [0.6, 0.1], "reference_point": [0.5, 0.0]}
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.0125])
+def test_gauge_finds_the_still_surface_to_h_over_50(dx):
+    # The kernel mass sum (eq. 23) of water filling z < H falls to rho0/2 at z = H (the kernel is
+    # symmetric); the gauge must place the surface there to the h/50 the issue asks for.
+    sc, s, m = still_tank(dx, gauges=[{"name": f"g{k}", "x": x} for k, x in enumerate((0.13, 0.5, 0.77))])
+    rec = m.sample()
+    h = 1.3 * dx
+    for name, (_, _, eta) in rec["gauges"].items():
+        assert abs(eta) < h / 50, (name, eta)
+
+
+def test_gauge_is_at_the_floor_where_dry():
+    sc, s, m = still_tank(0.025, structures=[WALL])
+    assert m.surface(1.05) == m.floor  # over the wall, with no water above it
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.0125])
+def test_pressure_probes_read_hydrostatic_pressure(dx):
+    # Shepard interpolation (eq. 26) reproduces a linear field exactly where the kernel is full and the
+    # lattice symmetric about the point; probes are kept 2h below the surface and from the walls.
+    depths = [0.1, 0.2, 0.3, 0.4]
+    pts = [{"name": f"p{k}", "point": [0.5, H - d]} for k, d in enumerate(depths)]
+    sc, s, m = still_tank(dx, pressure=pts)
+    rec = m.sample()
+    for k, d in enumerate(depths):
+        assert rec["pressure_probes"][f"p{k}"] == pytest.approx(RHO * G * d, rel=2e-3)
+
+
+def test_velocity_probes_reproduce_a_uniform_flow_anywhere_in_the_water():
+    # The Shepard normalisation (sum (m/rho) v W / sum (m/rho) W) is exact for a uniform field even where
+    # the kernel is cut by the surface or a wall; an unnormalised sum would read low there.
+    pts = [[0.5, 0.25], [0.5, H - 0.01], [0.02, 0.02], [0.98, 0.3]]
+    sc, s, m = still_tank(0.025, probes=[{"name": f"u{k}", "point": p} for k, p in enumerate(pts)])
+    u = np.array([0.3, -0.1])
+    s.p.vel[:s.n_fluid] = u
+    rec = m.sample()
+    for k in range(len(pts)):
+        np.testing.assert_allclose(rec["probes"][f"u{k}"], [u[0], 0.0, u[1]], rtol=1e-12, atol=1e-12)
+
+
+def test_probe_is_nan_where_there_is_no_water():
+    sc, s, m = still_tank(0.025, probes=[{"name": "air", "point": [0.5, 0.65]}])
+    assert np.all(np.isnan(m.sample()["probes"]["air"][[0, 2]]))
+
+
+@pytest.mark.parametrize("dx", [0.05, 0.025, 0.0125])
+def test_force_and_moment_on_a_wall_are_hydrostatic(dx):
+    # F_x = rho0 g H^2 / 2 per metre of width, acting at H/3: M_y about the wall's foot = rho0 g H^3 / 6.
+    # The wetted row's cell-centred tributary lengths integrate the linear pressure exactly (midpoint
+    # rule); what is left is the surface: the face cells within h of it read the one-sided mean of the
+    # water below them, some rho0 g h over a height h, an excess O(rho0 g h^2) on rho0 g H^2 / 2, i.e.
+    # (h/H)^2 relative, and 3 times that on the moment, whose arm there is H instead of H/3.
+    sc, s, m = still_tank(dx, structures=[WALL])
+    force, moment = m.sample()["structures"]["wall"]
+    rel = (1.3 * dx / H) ** 2
+    assert force[0] == pytest.approx(0.5 * RHO * G * H ** 2, rel=rel)
+    assert moment[1] == pytest.approx(RHO * G * H ** 3 / 6, rel=4 * rel)
+    assert abs(force[2]) < 1e-9 and abs(force[1]) < 1e-12
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.0125])
+def test_force_on_a_submerged_box_is_the_weight_of_the_water_above_it(dx):
+    # Its sides cancel and its foot, on the bed, is not wetted: F = (0, -rho0 g (H - 0.1) 0.2). The face
+    # pressure is a kernel average over the water within 2h in front of the face, whose centroid lies
+    # within h of it: the pressure read differs by at most rho0 g h, the force by rho0 g h x 0.2.
+    sc, s, m = still_tank(dx, structures=[BOX])
+    force, moment = m.sample()["structures"]["box"]
+    exact = -RHO * G * (H - 0.1) * 0.2
+    assert abs(force[2] - exact) < RHO * G * 1.3 * dx * 0.2
+    assert abs(force[0]) < 2e-3 * abs(exact)  # the sides cancel, to the rounding of the lattice
+    assert abs(moment[1]) < 2e-3 * abs(exact)  # symmetric about its reference point
+
+
+def test_force_on_a_submerged_box_in_3d():
+    box = {"name": "box", "min": [0.2, 0.1, 0.0], "max": [0.4, 0.2, 0.1], "reference_point": [0.3, 0.15, 0.0]}
+    dx = 0.025
+    sc, s, m = still_tank(dx, structures=[box], dim=3)
+    force, moment = m.sample()["structures"]["box"]
+    exact = -RHO * G * (H - 0.1) * 0.2 * 0.1
+    assert abs(force[2] - exact) < RHO * G * 1.3 * dx * 0.2 * 0.1
+    assert np.all(np.abs(force[:2]) < 5e-3 * abs(exact))  # the sides cancel, to the lattice's rounding
+
+
+def test_a_dry_face_behind_a_thin_wall_carries_no_load():
+    # A wall thinner than the kernel's reach (2h = 6.5 cm here, the wall 5 cm): the water in front of it
+    # must not load its back face, or the net force would vanish.
+    thin = {"name": "wall", "min": [1.0, 0.0], "max": [1.05, 0.7]}
+    sc, s, m = still_tank(0.025, structures=[thin])
+    force, _ = m.sample()["structures"]["wall"]
+    assert force[0] == pytest.approx(0.5 * RHO * G * H ** 2, rel=0.01)
+
+
+def test_piston_force_is_the_hydrostatic_thrust():
+    # The water pushes the paddle back (-x) with rho0 g H^2 / 2 per metre, less the strip between the
+    # floor and the piston's first row, which the bed's boundary holds: within rho0 g H dx.
+    dx = 0.025
+    wm = {"name": "piston", "x": 0.0, "script": {"kind": "none"}, "limits": {"stroke": 0.1}}
+    sc, s, m = still_tank(dx, wavemakers=[wm])
+    _, _, force = m.sample()["wavemakers"]["piston"]
+    assert abs(force + 0.5 * RHO * G * H ** 2) < RHO * G * H * dx
+
+
+def test_loads_only_count_the_body_asked_for():
+    sc, s, m = still_tank(0.025, structures=[WALL, BOX])
+    f_wall, _ = m.body_loads(STRUCTURE, 0, np.zeros(3))
+    f_box, _ = m.body_loads(STRUCTURE, 1, np.zeros(3))
+    assert f_wall[0] > 0 and abs(f_wall[2]) < 1e-9
+    assert f_box[2] < 0 and abs(f_box[0]) < 2e-3 * abs(f_box[2])
