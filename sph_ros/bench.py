@@ -136,15 +136,15 @@ def _window(s, steps, threads):
     numba.set_num_threads(threads)
     b0, t0 = s.nl.builds, s.t
     pairs0, within0 = s.pairs_listed, _pairs_within(s)
-    w0 = time.perf_counter()
+    w0, c0 = time.perf_counter(), time.process_time()
     for _ in range(steps):
         s.step()
-    wall = time.perf_counter() - w0
+    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     pairs1, within1 = s.pairs_listed, _pairs_within(s)
     n = s.n_active
     listed = 0.5 * (pairs0 + pairs1)
     within = 0.5 * (within0 + within1)
-    return {"threads": threads, "steps": steps, "wall_s": wall, "particle_steps_per_s": steps * n / wall,
+    return {"threads": threads, "steps": steps, "wall_s": wall, "cpu_s": cpu, "particle_steps_per_s": steps * n / wall,
             "pairs_listed_per_particle": listed / n, "pairs_within_2h_per_particle": within / n,
             "pair_interactions_per_s": 2 * within * steps / wall,  # two rate evaluations per step
             "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0}

@@ -16,26 +16,18 @@ CHUNKS = 64  # row blocks of the parallel passes that also reduce a maximum (one
 
 
 @njit(parallel=True, cache=True)
-def eos_pass(n_active, rho, rho0, b, gamma, c0, press, prho2, csound, rtens):
-    """Pressure (eq. 14), P/rho^2, sound speed and the tensile-correction factor R_i (Monaghan 2000)."""
+def eos_pass(n_active, rho, rho0, b, gamma, c0, prho2, csound):
+    """P/rho^2 with the pressure of eq. 14, and the sound speed."""
     if gamma == 7.0:  # the usual exponent: x^7 and x^3 by multiplication instead of pow
         for i in prange(n_active):
             x = rho[i] / rho0
             x3 = x * x * x
-            p = b * (x3 * x3 * x - 1.0)  # eq. 14
-            pr = p / (rho[i] * rho[i])
-            press[i] = p
-            prho2[i] = pr
+            prho2[i] = b * (x3 * x3 * x - 1.0) / (rho[i] * rho[i])  # eq. 14
             csound[i] = c0 * x3  # c = c0 (rho/rho0)^((gamma-1)/2)
-            rtens[i] = 0.2 * -pr if p < 0.0 else 0.01 * pr
         return
     for i in prange(n_active):
-        p = pressure(rho[i], rho0, b, gamma)
-        pr = p / (rho[i] * rho[i])
-        press[i] = p
-        prho2[i] = pr
+        prho2[i] = pressure(rho[i], rho0, b, gamma) / (rho[i] * rho[i])
         csound[i] = sound_speed(rho[i], rho0, c0, gamma)
-        rtens[i] = 0.2 * -pr if p < 0.0 else 0.01 * pr
 
 
 @njit(parallel=True, cache=True)

@@ -29,11 +29,11 @@ class Grid:
         self.offsets = (offs @ strides).astype(np.int64)
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def cell_keys(pos, kind, origin, inv_cell, shape, strides, ncells, keys):
     """Sort key of every particle: its cell, offset by ncells for boundary, 2*ncells if removed."""
     dim = pos.shape[1]
-    for i in range(pos.shape[0]):
+    for i in prange(pos.shape[0]):
         if kind[i] < 0:
             keys[i] = 2 * ncells
             continue
@@ -62,14 +62,17 @@ def counting_sort(keys, start, fill, perm):
 
 @njit(cache=True, inline="always")
 def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
-    dim = pos.shape[1]
+    three = pos.shape[1] == 3
+    xi, yi, zi, hi_s = pos[i, 0], pos[i, 1], pos[i, -1], h[i] + skin
     n = 0
     for j in range(lo, hi):
-        r2 = 0.0
-        for d in range(dim):
-            e = pos[i, d] - pos[j, d]
-            r2 += e * e
-        rc = h[i] + h[j] + skin  # 2 h_ij + skin with h_ij the mean smoothing length
+        ex = xi - pos[j, 0]
+        ey = yi - pos[j, 1]
+        r2 = ex * ex + ey * ey
+        if three:
+            ez = zi - pos[j, 2]
+            r2 += ez * ez
+        rc = hi_s + h[j]  # 2 h_ij + skin with h_ij the mean smoothing length
         if fill:
             nbr[base + n] = j
         n += (r2 < rc * rc) & (j != i)

@@ -13,32 +13,31 @@ import math
 from numba import njit, prange
 
 from .kernel import NORM_2D, dshape, shape
-from .terms import diffusion, tensile, viscosity
+from .terms import diffusion, reciprocals, tensile, viscosity
 
 
 @njit(cache=True, inline="always")
-def _fluid_pair(i, j, xi, zi, ui, wi, rhoi, hi, pos, vel, rho, mass, h, prho2, csound, rtens, prm, j_fluid):
+def _fluid_pair(i, j, xi, zi, ui, wi, rhoi, hi, pos, vel, rho, mass, h, prho2, csound, prm, j_fluid):
     """Contributions of neighbour j to fluid row i: (a_x, a_z, drho/dt, XSPH sum x, z, |mu_ij|)."""
     alpha, eps, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
         prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
     dx = xi - pos[j, 0]
     dz = zi - pos[j, 1]
     r2 = dx * dx + dz * dz
+    rhoj = rho[j]
+    r, inv_r, ih, inv_d, inv_rho = reciprocals(r2, hi, h[j], rhoi, rhoj)
     hij = 0.5 * (hi + h[j])
-    ih = 1.0 / hij
     inside = 1.0 if (r2 < 4.0 * hij * hij) & (r2 >= 1e-24) else 0.0
-    r = math.sqrt(max(r2, 1e-24))
     q = r * ih
-    fac = inside * NORM_2D * ih * ih * ih * dshape(q) / r  # grad W = fac * r_ij (eq. 9)
+    fac = inside * NORM_2D * ih * ih * ih * dshape(q) * inv_r  # grad W = fac * r_ij (eq. 9)
     du = ui - vel[j, 0]
     dw = wi - vel[j, 1]
     vdotr = du * dx + dw * dz
-    rhoj = rho[j]
     # approaching pairs only: with v_ij . r_ij clipped at 0, Pi_ij = 0 for receding ones
-    pi_ij, mu = viscosity(min(vdotr, 0.0), r2, hij, alpha, csound[i], csound[j], rhoi, rhoj)
+    pi_ij, mu = viscosity(min(vdotr, 0.0), hij, alpha, csound[i], csound[j], inv_d, inv_rho)
     pij = prho2[i] + prho2[j] + pi_ij
     if tens_on:
-        pij += tensile(rtens[i], rtens[j], q, dp * ih)
+        pij += tensile(prho2[i], prho2[j], q, dp * ih)
     mj = mass[j]
     mf = mj * fac
     dr = mf * vdotr  # continuity, eq. 13
@@ -47,15 +46,14 @@ def _fluid_pair(i, j, xi, zi, ui, wi, rhoi, hi, pos, vel, rho, mass, h, prho2, c
     sx = 0.0
     sz = 0.0
     if j_fluid:  # XSPH, eq. 16 (fluid neighbours only)
-        xw = inside * mj / (0.5 * (rhoi + rhoj)) * NORM_2D * ih * ih * shape(q)
+        xw = inside * mj * inv_rho * NORM_2D * ih * ih * shape(q)
         sx = -xw * du
         sz = -xw * dw
     return -mf * pij * dx, -mf * pij * dz, dr, sx, sz, inside * mu  # momentum, eq. 10
 
 
 @njit(parallel=True, fastmath=True, cache=True)
-def fluid_rates(n_fluid, pos, vel, rho, mass, h, prho2, csound, rtens, ptr, split, nbr, prm, acc, drho, xsph,
-                dtmin):
+def fluid_rates(n_fluid, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, dtmin):
     """prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma, tensile_on, dp)."""
     eps, g = prm[1], prm[2]
     for i in prange(n_fluid):
@@ -73,7 +71,7 @@ def fluid_rates(n_fluid, pos, vel, rho, mass, h, prho2, csound, rtens, ptr, spli
         mumax = 0.0
         for k in range(ptr[i], split[i]):
             fx, fz, d, x, z, mu = _fluid_pair(i, nbr[k], xi, zi, ui, wi, rhoi, hi, pos, vel, rho, mass, h, prho2,
-                                              csound, rtens, prm, True)
+                                              csound, prm, True)
             ax += fx
             az += fz
             dr += d
@@ -82,7 +80,7 @@ def fluid_rates(n_fluid, pos, vel, rho, mass, h, prho2, csound, rtens, ptr, spli
             mumax = max(mumax, mu)
         for k in range(split[i], ptr[i + 1] - 1):
             fx, fz, d, x, z, mu = _fluid_pair(i, nbr[k], xi, zi, ui, wi, rhoi, hi, pos, vel, rho, mass, h, prho2,
-                                              csound, rtens, prm, False)
+                                              csound, prm, False)
             ax += fx
             az += fz
             dr += d
@@ -114,11 +112,13 @@ def boundary_rates(n_fluid, n_active, pos, vel, rho, mass, h, ptr, nbr, prm, drh
             dx = xi - pos[j, 0]
             dz = zi - pos[j, 1]
             r2 = dx * dx + dz * dz
-            hij = 0.5 * (hi + h[j])
-            ih = 1.0 / hij
-            inside = 1.0 if (r2 < 4.0 * hij * hij) & (r2 >= 1e-24) else 0.0
+            hs = hi + h[j]
+            hij = 0.5 * hs
+            inside = 1.0 if (r2 < hs * hs) & (r2 >= 1e-24) else 0.0
             r = math.sqrt(max(r2, 1e-24))
-            fac = inside * NORM_2D * ih * ih * ih * dshape(r * ih) / r
+            t = 1.0 / (r * hs)  # one division for 1/r and 1/h_ij
+            ih = 2.0 * t * r
+            fac = inside * NORM_2D * ih * ih * ih * dshape(r * ih) * t * hs
             vdotr = (ui - vel[j, 0]) * dx + (wi - vel[j, 1]) * dz
             dr += mass[j] * vdotr * fac  # continuity, eq. 13
             if delta > 0.0 and dmode == 1.0:

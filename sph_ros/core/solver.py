@@ -78,15 +78,14 @@ class Solver:
         self.acc = np.zeros((n, dim))
         self.xsph = np.zeros((n, dim))
         self.drho = np.zeros(n)
-        self.press = np.zeros(n)
         self.prho2 = np.zeros(n)
         self.csound = np.zeros(n)
-        self.rtens = np.zeros(n)
         self.dtmin = np.zeros(n)
         self.bounds = np.zeros(itg.CHUNKS)  # per row block: largest squared displacement since the build
         self.moved = 0.0  # largest displacement since the neighbour list was built
-        self.num = np.zeros(n)
-        self.den = np.zeros(n)
+        sums = self.setup.density == "summation" or self.relaxing
+        self.num = np.zeros(n) if sums else None  # kernel sums of _sums, only where they are used
+        self.den = np.zeros(n) if sums else None
         nb = max(len(self.setup.drives), 1)
         self.disp = np.zeros(nb)
         self.speed = np.zeros(nb)
@@ -103,7 +102,7 @@ class Solver:
         self.first_penetration = None  # (t, step, pid, solid name)
         self._rebuild()
         itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
-                     self.press, self.prho2, self.csound, self.rtens)
+                     self.prho2, self.csound)
 
     @property
     def n_boundary(self):
@@ -129,10 +128,9 @@ class Solver:
 
     def _rates(self):
         s, p, nl = self.setup, self.p, self.nl
-        itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.press, self.prho2, self.csound,
-                     self.rtens)
-        self.pairs.fluid_rates(self.n_fluid, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2, self.csound, self.rtens,
-                               nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
+        itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.prho2, self.csound)
+        self.pairs.fluid_rates(self.n_fluid, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2, self.csound, nl.ptr,
+                               nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
         if self.n_boundary:
             self.pairs.boundary_rates(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.mass, p.h, nl.ptr, nl.nbr,
                                       self.prm, self.drho)

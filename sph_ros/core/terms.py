@@ -34,10 +34,13 @@ def reciprocals(r2, hi, hj, rhoi, rhoj):
 
 
 @njit(cache=True, inline="always")
-def tensile(ri, rj, q, q_dp):
-    """Tensile-instability term R_ij f_ij^4, f_ij = W(r)/W(dp) (Monaghan 2000)."""
+def tensile(pri, prj, q, q_dp):
+    """Tensile-instability term R_ij f_ij^4, f_ij = W(r)/W(dp), R_ij = R_i + R_j with R = -0.2 P/rho^2 where
+    P < 0, else 0.01 P/rho^2 (Monaghan 2000), from pri = P_i/rho_i^2 and prj = P_j/rho_j^2."""
     f = shape(q) / shape(q_dp)
     f2 = f * f
+    ri = -0.2 * pri if pri < 0.0 else 0.01 * pri
+    rj = -0.2 * prj if prj < 0.0 else 0.01 * prj
     return (ri + rj) * f2 * f2
 
 

@@ -8,7 +8,7 @@ from ..scene.derived import spacing, tank_box
 from .kernel_sums import point_sums
 
 
-WET_FACE = 0.02  # sum (m/rho) W of the water in front of a face particle: 0.24 on a wetted wall, 10 % of that
+WET_FACE = 0.1  # sum (m/rho) W of the water in front of a face particle: 0.24 on a wetted wall
 
 def to3(v, dim):
     """Embed an x-z vector (2D) in x, y, z."""
@@ -93,16 +93,16 @@ class Measurements:
         return vel, p
 
     def face_pressures(self, points, normals):
-        """Pressure the water exerts at boundary particles on a face: the Shepard average (eq. 26) of the
-        fluid pressure over the water in front of each particle, (x_j - x_b) . n_b > 0, and 0 where that
-        water fills less than WET_FACE of the kernel (a dry face). Not the boundary particle's own
+        """Pressure the water exerts at boundary particles on a face: sum (m/rho) P W / max(sum (m/rho) W,
+        WET_FACE) over the water in front of each particle, (x_j - x_b) . n_b > 0. Where the water fills
+        the kernel's front half this is the Shepard average (eq. 26); where only a film or a splash
+        reaches the face, its pressure counts in proportion to the kernel it fills (no single particle's
+        pressure stands for a wetted face), and a dry face reads 0. Not the boundary particle's own
         density: under dynamic boundaries that is the repulsion's working variable, and on the
         hydrostatic test (dx = 2.5 cm, 0.3 s) it gave 20 % of rho0 g H^2/2 on a wall where this gives
         88-112 %; one-sided, because the water behind a wall thinner than 2 h must not load it."""
         out = self._sums(points, normals)
-        den = out[:, 1]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(den > WET_FACE, out[:, 2] / den, 0.0)
+        return out[:, 2] / np.maximum(out[:, 1], WET_FACE)
 
     def body_loads(self, kind, body, ref):
         """Force F = -sum P_b A_b n_b over the wetted-row boundary particles of a body (P_b from

@@ -18,6 +18,8 @@ def _expected(row):
 def _failure(row):
     if row["outcome"] == "refused":
         return "refused at load: " + "; ".join(row["fields"])
+    if row["outcome"] == "crashed":
+        return f"step {row['step']}: crashed with {row['criterion']}"
     if row["outcome"] != "caught":
         return ""
     return f"step {row['step']}, t = {row['t']:.4g} s: {row['criterion']}"

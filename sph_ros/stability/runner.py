@@ -2,6 +2,7 @@
 (no outputs written), and measure what the table reports."""
 import math
 import time
+import traceback
 
 import numpy as np
 
@@ -54,6 +55,9 @@ def run_case(case, quick):
     except BlowUp as e:
         outcome, criterion, message = "caught", e.criterion, str(e)
         row.update(step=e.step, t=e.t, particle=e.particle)
+    except Exception as e:  # a crash is a finding of the suite, not the end of it
+        outcome, criterion, message = "crashed", type(e).__name__, traceback.format_exc(limit=-3)
+        row.update(step=solver.steps, t=solver.t, particle=None)
     wall = time.perf_counter() - wall
     e1 = _fluid_energy(solver, floor)
     row.update(

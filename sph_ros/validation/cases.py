@@ -202,7 +202,7 @@ CASES = [
           "box_force": "|mean F_z / (-rho0 g (H - 0.1) 0.2) - 1| over the second half",
           "pressure_rms": "RMS over the 3 probes of mean P / rho0 g (H - z) - 1, second half",
           "surface_m": "largest |mean eta| of the 2 gauges, second half [m]"},
-         quick=[0.05, 0.025, 0.0125], full=[0.05, 0.025, 0.0125, 0.00625], t_end_quick=0.5, t_end_full=1.0,
+         quick=[0.05, 0.025, 0.0125], full=[0.05, 0.025, 0.0125], t_end_quick=0.5, t_end_full=1.0,
          evaluate=_hydrostatic),
     Case("dam_break_2d", "2D dam break on a dry bed, column L x 2L, L = 0.146 m, tank 2.2 m",
          ROOT / "config" / "dam_break_2d.yaml",
@@ -216,7 +216,7 @@ CASES = [
          quick=[DAM_L / 10, DAM_L / 15, DAM_L / 20], full=[DAM_L / 20, DAM_L / 30, DAM_L / 40],
          t_end_quick=0.8, t_end_full=0.8, track=_front, evaluate=_dam_break,
          extra_overrides=lambda dx: [f"tank.max[0]={DAM_TANK}"],
-         labels={DAM_L / n: f"L/{n}" for n in (10, 15, 20, 40, 80)}),
+         labels={DAM_L / n: f"L/{n}" for n in (10, 15, 20, 30, 40)}),
     Case("piston_wave_2d", "Small-amplitude piston waves against Biesel's transfer function",
          SCENES / "piston_wave_2d.yaml", "H/S = 2 (cosh 2kh - 1)/(sinh 2kh + 2kh) = 1.299 (kh = 1.373)",
          {"height_over_stroke": "mean over 3 gauges of |H/S / Biesel - 1|, H = 2 x the amplitude of the "

@@ -35,7 +35,8 @@ def validate(out, quick, names=None, log=print):
                 curves[case.name] = cur  # the finest resolution run last is the one plotted
             head = next(iter(case.metrics))
             log(f"{case.name} {row['label']}: {row['particles']} particles, {row['wall_time_s']:.1f} s, "
-                f"{row['status']}, {head} = {row['errors'].get(head, float('nan')):.4g}")
+                f"{row['status']}, {head} = {row['errors'].get(head, float('nan')):.4g}"
+                + (f" ({row['reason']})" if row["reason"] else ""))
     meta = {"command": "sph-ros validate" + (" --quick" if quick else "") + (f" --cases {' '.join(names)}" if names else ""),
             "mode": "quick" if quick else "full", "started": started, "total_wall_s": time.perf_counter() - t0,
             "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1))}

@@ -51,7 +51,7 @@ def write_markdown(path, cases, rows, orders, meta, plots):
         head = ["resolution", "particles", "steps", "wall s", "particle-steps/s", "status"] + list(case.metrics)
         lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in mine:
-            cells = [r["label"], str(r["particles"]), str(r["steps"]), f"{r['wall_time_s']:.1f}",
+            cells = [r["label"], str(r["particles"]), str(r["steps"]), _fmt(r["wall_time_s"]),
                      _fmt(r["particle_steps_per_s"]), r["status"]] + [_fmt(r["errors"].get(m)) for m in case.metrics]
             lines.append("| " + " | ".join(cells) + " |")
         lines += ["", "Observed order p: " + ", ".join(f"`{m}` {_fmt(p, 2)}" for m, p in orders[case.name].items()), ""]
@@ -88,7 +88,7 @@ def plot(out_dir, cases, rows, curves):
         fig, ax = plt.subplots(figsize=(5.5, 4))
         for m in case.metrics:
             pts = [(r["wall_time_s"], r["errors"].get(m)) for r in mine]
-            pts = [(w, e) for w, e in pts if e is not None and math.isfinite(e) and e > 0 and w > 0]
+            pts = [(w, e) for w, e in pts if e is not None and math.isfinite(e) and e > 0 and math.isfinite(w) and w > 0]
             if pts:
                 ax.loglog(*zip(*pts), "o-", label=m)
         ax.set_xlabel("wall time [s]")
@@ -128,7 +128,7 @@ def _overview(plt, out_dir, cases, rows):
     for case in cases:
         m = next(iter(case.metrics))
         pts = [(r["wall_time_s"], r["errors"].get(m)) for r in rows if r["case"] == case.name]
-        pts = [(w, e) for w, e in pts if e is not None and np.isfinite(e) and e > 0 and w > 0]
+        pts = [(w, e) for w, e in pts if e is not None and np.isfinite(e) and e > 0 and np.isfinite(w) and w > 0]
         if pts:
             ax.loglog(*zip(*pts), "o-", label=f"{case.name}: {m}")
     ax.set_xlabel("wall time [s]")

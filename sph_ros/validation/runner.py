@@ -11,9 +11,22 @@ QUIET = ["output.mcap=false", "output.rerun=false"]  # the report needs the reco
 
 
 def run_case(case, dx, out_dir, quick):
-    """Run `case` at spacing dx into out_dir; returns the result row (errors NaN if the run failed)."""
+    """Run `case` at spacing dx into out_dir; returns (result row, curves). A run that cannot be set up
+    or that raises comes back as a row with status "failed", its reason and NaN errors."""
     t_end = case.t_end_quick if quick else case.t_end_full
     overrides = case.overrides(dx) + QUIET + [f"time.t_end={t_end}"]
+    try:
+        return _run(case, dx, out_dir, t_end, overrides)
+    except Exception as e:  # reported in the table; the other runs go on
+        reason = "".join(traceback.format_exception_only(e)).strip()
+        return ({"case": case.name, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"),
+                 "overrides": overrides, "status": "failed", "reason": reason, "particles": 0, "fluid_particles": 0,
+                 "steps": 0, "sim_time_s": 0.0, "wall_time_s": math.nan, "solver_wall_s": math.nan,
+                 "compile_s": None, "particle_steps_per_s": None, "threads": None, "out": str(out_dir),
+                 "errors": {k: math.nan for k in case.metrics}, "values": {}}, None)
+
+
+def _run(case, dx, out_dir, t_end, overrides):
     scene = load_scene(case.scene, overrides)
     wall0 = time.perf_counter()
     sim = Simulation(scene, out_dir)

@@ -1,0 +1,107 @@
+"""`sph-ros validate --quick` (what CI checks): every case runs at three resolutions, the report and
+plots are written, and the errors against the references stay within tolerances taken from the
+references themselves (their scatter, or the physics a coarse weakly compressible run cannot have)."""
+import json
+import math
+
+import pytest
+
+from sph_ros.cli import main as cli_main
+from sph_ros.validation.cases import CASES
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("validation")
+    assert cli_main(["validate", "--quick", "--out", str(out)]) == 0  # 0: every run stable
+    return out, json.loads((out / "results.json").read_text())
+
+
+def finest(doc, case):
+    return doc["cases"][case]["runs"][-1]
+
+
+def test_every_case_runs_at_three_resolutions_and_is_reported(report):
+    out, doc = report
+    md = (out / "report.md").read_text()
+    assert set(doc["cases"]) == {c.name for c in CASES}
+    for c in CASES:
+        runs = doc["cases"][c.name]["runs"]
+        assert len(runs) >= 3 and [r["dx"] for r in runs] == sorted((r["dx"] for r in runs), reverse=True)
+        for r in runs:
+            assert r["status"] == "stable" and r["particles"] > 0 and r["wall_time_s"] > 0
+            assert r["particle_steps_per_s"] > 0 and set(r["errors"]) == set(c.metrics)
+        assert set(doc["cases"][c.name]["convergence_order"]) == set(c.metrics)
+        assert f"## {c.name}" in md
+        assert (out / f"{c.name}_error_vs_time.png").stat().st_size > 0
+        assert (out / f"{c.name}_against_reference.png").stat().st_size > 0
+    assert (out / "error_vs_wall_time.png").stat().st_size > 0
+
+
+def test_hydrostatics(report):
+    # Exact answers; the run starts from the hydrostatic density but not from the equilibrium of the
+    # discrete boundary, and sloshes: at dx = H/40 we allow 2 h/H (8 %) on the forces, whose face
+    # pressures are kernel averages within h of the face, 2 % on the probes, and h/10 on the surface.
+    _, doc = report
+    r = finest(doc, "hydrostatic_2d")
+    h_over_depth = 1.3 * r["dx"] / 0.5
+    assert r["errors"]["wall_force"] < 2 * h_over_depth
+    assert r["errors"]["box_force"] < 2 * 1.3 * r["dx"] / 0.4
+    assert r["errors"]["pressure_rms"] < 0.02
+    assert r["errors"]["surface_m"] < 0.1 * 1.3 * r["dx"]
+
+
+def test_dam_break_front(report):
+    # The two experiments differ from each other by up to 0.2 L in front position at equal T, and both
+    # start with a gate opening that the simulation does not have (the front leads by ~0.1 T early on):
+    # we allow 0.4 L of RMS. Ritter's 2 sqrt(g H0) is the frictionless limit; Martin & Moyce's fronts run
+    # 13 % below it, so a bound of 30 % keeps the SPH front between "slower than the experiments" and
+    # "faster than inviscid theory".
+    _, doc = report
+    r = finest(doc, "dam_break_2d")
+    for series in ("koshizuka_oka_1996", "martin_moyce_1952_a2.25in", "martin_moyce_1952_a1.125in"):
+        assert r["errors"][f"front_rms_{series}"] < 0.4
+    assert r["errors"]["front_speed_vs_ritter"] < 0.3
+    assert r["values"]["front_speed_dZdT"] < 2.0 * 1.05  # not faster than Ritter
+
+
+def test_piston_waves_against_biesel(report):
+    # Linear theory is exact for this H/L = 0.03 wave; the coarse runs resolve its height by 1-2
+    # particles and their viscosity only removes energy: the measured waves must be lower than Biesel's
+    # (5 % allowed for the beach's partial reflection), and their mean shortfall under one half.
+    _, doc = report
+    r = finest(doc, "piston_wave_2d")
+    target = r["values"]["biesel_H_over_S"]
+    assert target == pytest.approx(1.299, abs=1e-3)  # 2 (cosh 2kh - 1)/(sinh 2kh + 2kh), kh = 1.373
+    for ratio in r["values"]["measured_H_over_S"].values():
+        assert 0.0 < ratio < 1.05 * target
+    assert r["errors"]["height_over_stroke"] < 0.5
+
+
+def test_green_water_front_over_the_deck(report):
+    # The seed finds the front 4 % faster than the dam-break value 2 sqrt(g H0); the run must overtop
+    # the deck, and at dx = 4 cm (6 particles over H0) we allow 50 %.
+    _, doc = report
+    r = finest(doc, "large_wave_deck_2d")
+    assert r["values"]["H0_m"] > 0.0
+    assert math.isfinite(r["errors"]["front_speed_vs_2sqrt_gH0"])
+    assert r["errors"]["front_speed_vs_2sqrt_gH0"] < 0.5
+
+
+def test_yeh_petroff_force_and_velocity(report):
+    # The digitized force scatters by +-2 N about its 18 N plateau (11 %) and the velocity by
+    # +-0.1 m/s (7 %); the SPH force rings at the acoustic period of c0 = 10 sqrt(g H). At dx = 3 cm
+    # (4 particles across the column) we allow 40 % on the peak and the plateau and 30 % RMS on the
+    # velocity.
+    _, doc = report
+    r = finest(doc, "yeh_petroff_dry_3d")
+    assert r["errors"]["peak_force"] < 0.4
+    assert r["errors"]["plateau_force"] < 0.4
+    assert r["errors"]["velocity_rms"] < 0.3
+
+
+def test_an_unknown_case_is_refused(tmp_path, capsys):
+    assert cli_main(["validate", "--quick", "--cases", "no_such_case", "--out", str(tmp_path)]) == 2
+    assert "no_such_case" in capsys.readouterr().err
