@@ -373,8 +373,8 @@ def markdown(r):
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
              "pairs/particle (listed, <2h) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
-             "B/particle-step (model) | share of bandwidth | peak RSS B/particle |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "B/particle-step (model) | share of bandwidth | peak RSS B/particle | 1T CPU/wall |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for c in r["cases"]:
         t2, t1 = c["threads_2"], c["threads_1"]
         bps = c["bytes_per_particle_step"]
@@ -384,7 +384,8 @@ def markdown(r):
             f"{c['speedup_2_over_1']:.2f} | {t2['pairs_listed_per_particle']:.1f}, "
             f"{t2['pairs_within_2h_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
             f"{t2['neighbour_builds']} | {1e9 / t2['particle_steps_per_s']:.0f} | {bps:.0f} | "
-            f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} |")
+            f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} | "
+            f"{t1['cpu_s'] / t1['wall_s']:.2f} |")
     lines += ["", "Start-up (spawn to first step done; cold = empty Numba cache, so it includes the JIT compile):", ""]
     for d, s in r["startup"].items():
         lines.append(f"- {d}: cold {s['cold']['spawn_to_stepping_s']:.1f} s, warm {s['warm']['spawn_to_stepping_s']:.1f} s")

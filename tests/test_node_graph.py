@@ -41,7 +41,8 @@ def graph(tmp_path_factory):
 
     tmp = tmp_path_factory.mktemp("node_graph")
     params = tmp / "params.yaml"
-    params.write_text("sph_solver:\n  ros__parameters:\n    real_time_factor: 1.0\n    rates:\n      particles: 10.0\n")
+    params.write_text("sph_solver:\n  ros__parameters:\n    real_time_factor: 1.0\n"
+                      "    rates:\n      particles: 10.0\n      gauges: 10.0\n")
     env = {**os.environ, "ROS_DOMAIN_ID": str(DOMAIN), "PYTHONPATH": ROOT, "RCUTILS_LOGGING_BUFFERED_STREAM": "0"}
     cmd = [sys.executable, "-m", "sph_ros.cli", "solver", "--scene", SCENE, "--out", str(tmp / "run")]
     cmd += [a for o in OVERRIDES for a in ("--set", o)] + ["--ros-args", "--params-file", str(params)]
@@ -85,6 +86,18 @@ def test_messages_are_stamped_in_simulated_time(graph):
     cloud = msg.decode(msg.TYPES["pointcloud2"], listener.messages(tp.PARTICLES)[0])
     assert cloud.header.frame_id == "sph_world"
     assert [f.name for f in cloud.fields] == ["x", "y", "z", "vx", "vy", "vz", "pressure", "density", "kind"]
+
+
+def test_live_rates_decimate_and_the_log_keeps_every_sample(graph):
+    every = graph["scene"]["output"]["sample_every"]  # 50 Hz; rates.gauges asks for 10 Hz: every 5th sample
+    listener = graph["listener"]
+    listener.wait_until(lambda: len(listener.messages("/sph/gauges/g1")) >= 4, 60, "four gauge messages")
+    g1 = [stamp(msg.decode(msg.TYPES["point_stamped"], d).header.stamp) for d in listener.messages("/sph/gauges/g1")]
+    probe = [stamp(msg.decode(msg.TYPES["vector3_stamped"], d).header.stamp)
+             for d in listener.messages("/sph/probes/deck_front")]
+    gaps = [b - a for a, b in zip(g1, g1[1:])]
+    assert gaps and all(abs(g - 5 * every) < every / 2 for g in gaps)  # a sample falls within one step of k*every
+    assert len(probe) >= 4 * len(g1) - 5  # probes stay at every sample
 
 
 def test_bad_commands_are_rejected_and_the_node_keeps_running(graph):

@@ -51,6 +51,9 @@ measurements:
     - {name: far, x: 4.0}
   probes:
     - {name: deck_front, point: [1.95, 0.45]}
+guards:
+  density_band: [0.2, 2.0]   # the plunging breaker throws spray whose density falls below 0.5 rho0
+                             # (at dx = 3 cm, t = 2.06 s): it is spray, not a blow-up
 output:
   sample_every: 0.01
   particles_every: 0.05

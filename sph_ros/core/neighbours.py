@@ -80,9 +80,9 @@ def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
 
 
 @njit(parallel=True, cache=True)
-def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin, ptr, nbr, counts, split, fill):
-    """Count (fill=False) or write from ptr (fill=True) the neighbours of every active particle:
-    fluid ones from the 3^d cells around it, then, for fluid rows, boundary ones (split[i] between)."""
+def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin, ptr, nbr, split, fill):
+    """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every active
+    particle: fluid ones from the 3^d cells around it, then, for fluid rows, boundary ones (split[i] between)."""
     for i in prange(n_active):
         c = keys[i] if i < n_fluid else keys[i] - ncells
         base = ptr[i]
@@ -96,7 +96,8 @@ def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin
             for o in offsets:
                 b = ncells + c + o
                 n += _scan(i, pos, h, start[b], start[b + 1], skin, nbr, base + n, fill)
-        counts[i] = n
+        if not fill:
+            ptr[i + 1] = n + 1  # with the spare slot
 
 
 class NeighbourList:
@@ -111,7 +112,6 @@ class NeighbourList:
         self.perm = np.empty(n, dtype=np.int64)
         self.ptr = np.zeros(n + 1, dtype=np.int64)
         self.split = np.zeros(n, dtype=np.int64)
-        self.counts = np.zeros(n, dtype=np.int64)
         self.nbr = np.empty(0, dtype=np.int32)
         self.pos_built = None
         self.scratch = None
@@ -140,15 +140,14 @@ class NeighbourList:
         """Sorted particles in; CSR neighbour list (ptr, split, nbr) out. Returns the number of pairs listed."""
         g = self.grid
         args = (n_fluid, n_active, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.skin)
-        neighbour_pass(*args, self.ptr, self.nbr, self.counts, self.split, False)
+        neighbour_pass(*args, self.ptr, self.nbr, self.split, False)
         self.ptr[0] = 0
-        self.counts[:n_active] += 1  # the spare slot of each row
-        np.cumsum(self.counts[:n_active], out=self.ptr[1:n_active + 1])
+        np.cumsum(self.ptr[1:n_active + 1], out=self.ptr[1:n_active + 1])
         self.ptr[n_active + 1:] = self.ptr[n_active]
         size = int(self.ptr[n_active])
         if size > self.nbr.shape[0]:
-            self.nbr = np.empty(int(size * 1.15) + 16, dtype=np.int32)
-        neighbour_pass(*args, self.ptr, self.nbr, self.counts, self.split, True)
+            self.nbr = np.empty(int(size * 1.05) + 16, dtype=np.int32)  # 5% for the list to grow into
+        neighbour_pass(*args, self.ptr, self.nbr, self.split, True)
         if self.pos_built is None:
             self.pos_built = np.empty_like(parts.pos)
         np.copyto(self.pos_built, parts.pos)

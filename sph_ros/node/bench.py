@@ -67,8 +67,10 @@ def subscriber_main(domain_id, topics_json, seconds):
 def start_subscriber(domain_id, topics, seconds):
     proc = subprocess.Popen([sys.executable, "-m", "sph_ros.node.bench", "_sub", str(domain_id), json.dumps(topics),
                              str(seconds)], stdout=subprocess.PIPE, text=True)
-    assert proc.stdout.readline().strip() == "ready"
-    return proc
+    for line in proc.stdout:  # the middleware may print before it
+        if line.strip() == "ready":
+            return proc
+    raise RuntimeError(f"the subscriber process ended before it was ready (code {proc.wait()})")
 
 
 def finish_subscriber(proc):
@@ -118,10 +120,14 @@ def overhead(scene_path, t_end, repeat, domain_id):
 
     overrides = [f"time.t_end={t_end}"]
     scene = load_scene(scene_path, overrides)
-    Solver(build_setup(scene)).step()  # JIT compile (or cache load) outside every timing
     ctx = _context(domain_id)
     walls = {"bare solver": [], "headless run": [], "solver node": []}
+    inside = {"headless run": [], "solver node": []}  # (wall, of which in solver steps) of one run
     with tempfile.TemporaryDirectory() as tmp:
+        warm = Simulation(scene, f"{tmp}/warm-up")  # JIT compile (or cache load) of every kernel, untimed
+        while warm.t < 3 * scene["output"]["particles_every"]:
+            warm.step()
+        warm.close()
         for r in range(repeat):
             solver = Solver(build_setup(scene))
             t0 = time.perf_counter()
@@ -133,8 +139,9 @@ def overhead(scene_path, t_end, repeat, domain_id):
             t0 = time.perf_counter()
             while sim.t < t_end:
                 sim.step()
-            sim.close()
+            summary = sim.close()
             walls["headless run"].append(time.perf_counter() - t0)
+            inside["headless run"].append((walls["headless run"][-1], summary["wall_time_s"] + summary["compile_s"]))
 
             node = SolverNode(context=ctx, parameter_overrides=SolverNode.overrides(
                 scene=scene_path, overrides=overrides, out_dir=f"{tmp}/node{r}"))
@@ -143,6 +150,8 @@ def overhead(scene_path, t_end, repeat, domain_id):
             t0 = time.perf_counter()
             node.run()
             walls["solver node"].append(time.perf_counter() - t0)
+            summary = node.last_summary
+            inside["solver node"].append((walls["solver node"][-1], summary["wall_time_s"] + summary["compile_s"]))
             sub.terminate()
             sub.wait()
             node.destroy_node()
@@ -153,8 +162,13 @@ def overhead(scene_path, t_end, repeat, domain_id):
         med = statistics.median(v)
         print(f"  {k:<13} {med:7.3f} s  ({med / bare:.3f} x bare)  runs: {', '.join(f'{x:.3f}' for x in v)}")
     node_ratio = [n / b for n, b in zip(walls["solver node"], walls["bare solver"])]
-    print(f"node overhead over the bare solver: {100 * (statistics.median(node_ratio) - 1):.1f} % "
-          f"(per-repeat: {', '.join(f'{100 * (x - 1):.1f}' for x in node_ratio)} %)")
+    print(f"node wall over the bare solver's: {100 * (statistics.median(node_ratio) - 1):+.1f} % "
+          f"(per-repeat: {', '.join(f'{100 * (x - 1):+.1f}' for x in node_ratio)} %)")
+    print("within each run, the time outside solver steps (measurements, messages, publishing, log, recording,")
+    print("the node's loop) over the time inside them; less sensitive to other load on the machine:")
+    for k, v in inside.items():
+        r = [(w - s) / s for w, s in v]
+        print(f"  {k:<13} {100 * statistics.median(r):5.1f} %  (per-repeat: {', '.join(f'{100 * x:.1f}' for x in r)} %)")
 
 
 def main(argv=None):

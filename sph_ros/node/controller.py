@@ -77,7 +77,8 @@ def script_from(get):
     problems = []
     spec = validate(spec, OneOf(SCRIPTS), "", 2, problems)
     if problems:
-        raise ParameterError("; ".join(f"parameter {p or 'signal'}: {m}" for p, m in problems))
+        names = {"kind": "signal", "": "signal"}
+        raise ParameterError("; ".join(f"parameter {names.get(p, p)}: {m}" for p, m in problems))
     for k in ("depth", "gravity"):
         if not (math.isfinite(get(k)) and get(k) > 0):
             raise ParameterError(f"parameter {k} = {get(k)!r}: expected a number > 0")

@@ -156,7 +156,7 @@ class SolverNode(Node):
             + (", lockstep" if self.cfg.lockstep else ""))
 
     def _end_episode(self, status, reason):
-        summary = self.sim.close(status if status != "ok" else None, reason)
+        summary = self.last_summary = self.sim.close(status if status != "ok" else None, reason)
         self.sim = None
         self.get_logger().info(f"episode {self.episode} closed at t = {summary['sim_time_s']:.4g} s after "
                                f"{summary['steps']} steps: {summary['verdict']}" + (f" ({reason})" if reason else ""))

@@ -155,7 +155,8 @@ def cases():
     rows.append(Case("commands at the limits", "extreme wavemaker", "wave_flume",
                      "bang-bang at +-stroke every 0.4 s, at 1 m/s and 10 m/s^2, plus out-of-range, inf and NaN "
                      "commands", STABLE, both=["wavemakers[0].script={kind: none}"], control=at_limits(),
-                     checks=(("commands_rejected", ">", 0, "out-of-range, inf and NaN set-points are refused"),)))
+                     checks=(("commands_rejected", ">", 0, "out-of-range, inf and NaN set-points are refused"),
+                             NO_LEAK), known=PISTON_LEAK))
     speed_known = ("spurious speeds reach 1.2-1.5% of sqrt(gH) (dx = 20 and 12.5 mm): a few particles near the "
                    "walls in the first 0.1 s, later in the interior, as the lattice rearranges")
     rows.append(Case("still water 10 s", "long rest", "still_water",

@@ -62,11 +62,11 @@ def run_suite(quick, only=(), workers=None):
 def main(args):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
+    t0, load0 = time.perf_counter(), os.getloadavg()[0]
     rows = run_suite(args.quick, args.only, args.workers)
     wall = time.perf_counter() - t0
     command = "sph-ros stability" + (" --quick" if args.quick else "") + (f" --doc {args.doc}" if args.doc else "")
-    md = report.write(rows, out, args.quick, wall, command)
+    md = report.write(rows, out, args.quick, wall, command, (load0, os.getloadavg()[0]))
     if args.doc:
         report.insert(Path(args.doc), md.read_text())
     print(md.read_text())
