@@ -138,3 +138,12 @@ def test_bad_files(tmp_path, text, allowed):
         load_scene(path)
     with pytest.raises(SceneError, match="does not exist"):
         load_scene(tmp_path / "missing.yaml")
+
+
+def test_unstable_dt_runs_only_when_allowed_and_warns():
+    from sph_ros.scene.checks import UnstableDtWarning
+
+    with pytest.raises(SceneError, match="exceeds the stability limit"):
+        load_scene(copy.deepcopy(BASE), ["time.dt=0.01"])
+    with pytest.warns(UnstableDtWarning, match="running anyway"):
+        load_scene(copy.deepcopy(BASE), ["time.dt=0.01", "time.allow_unstable_dt=true"])

@@ -11,10 +11,10 @@ import json
 import pytest
 
 from sph_ros.stability import report
-from sph_ros.stability.cases import REFUSED, STABLE, cases
+from sph_ros.stability.cases import EITHER, REFUSED, STABLE, cases
 from sph_ros.stability.suite import outcome_as_expected, run_suite
 
-CASES = cases()
+CASES = [c for c in cases() if not c.full_only]
 
 
 @pytest.fixture(scope="module")
@@ -70,4 +70,4 @@ def test_every_group_of_the_issue_has_rows():
     groups = {c.group for c in CASES}
     assert {"stiff equation of state", "fixed dt sweep", "resolution", "violent impact", "extreme wavemaker",
             "long rest", "thin layers", "stabilisers"} <= groups
-    assert all(c.expect == STABLE or c.expect == REFUSED or isinstance(c.expect, tuple) for c in CASES)
+    assert all(c.expect in (STABLE, REFUSED, EITHER) or isinstance(c.expect, tuple) for c in cases())

@@ -1,5 +1,6 @@
 """Geometric and physical consistency of a validated scene, before any particle is made."""
 import os
+import warnings
 
 import numpy as np
 
@@ -7,6 +8,10 @@ from ..core.wavemaker import Script
 from .derived import BYTES_PER_PARTICLE, domain_box, estimate_particles, spacing, stable_dt_limit, water_depth
 
 EPS = 1e-9
+
+
+class UnstableDtWarning(UserWarning):
+    """A fixed dt above the stability limit, run anyway because the scene allows it explicitly."""
 
 
 def check_geometry(scene):
@@ -110,12 +115,15 @@ def _physics(scene, problems):
     band = scene["guards"]["density_band"]
     if len(band) != 2 or not band[0] < 1.0 < band[1]:
         problems.append(("guards.density_band", f"{band}: expected [low, high] with low < 1 < high (rho/rho0)"))
-    if time["dt"] is not None and not time["allow_unstable_dt"]:
+    if time["dt"] is not None:
         limit = stable_dt_limit(scene)
-        if time["dt"] > limit:
+        if time["dt"] > limit and not time["allow_unstable_dt"]:
             problems.append(("time.dt", f"{time['dt']:g} s exceeds the stability limit {limit:.4g} s "
                                         f"(0.4 h / c0); lower it, leave it null for the variable step, or set "
                                         f"time.allow_unstable_dt: true"))
+        elif time["dt"] > limit:
+            warnings.warn(f"time.dt = {time['dt']:g} s exceeds the stability limit {limit:.4g} s (0.4 h / c0); "
+                          f"running anyway (time.allow_unstable_dt: true)", UnstableDtWarning, stacklevel=2)
     if time["dt"] is not None and time["dt"] > time["t_end"]:
         problems.append(("time.dt", f"{time['dt']:g} s is longer than time.t_end = {time['t_end']:g} s"))
 

@@ -12,6 +12,7 @@ SCENES = Path(__file__).resolve().parents[2] / "config" / "stability"
 
 STABLE = "stable"
 REFUSED = "refused"
+EITHER = "either"  # between the load-time limit and the observed onset: reported, not asserted
 DENSITY = "density outside the allowed band"
 NON_FINITE = "non-finite state"
 BLOW_UP = (DENSITY, NON_FINITE)  # either guard may see an acoustic blow-up first
@@ -33,6 +34,7 @@ class Case:
     sample_every: float | None = None  # sampling of speed and surface (s)
     checks: tuple = ()  # (row key, upper bound on its absolute value, why that bound)
     known: str = ""  # why a check fails today (the test expects that failure until it is fixed)
+    full_only: bool = False  # run by the full suite only
 
     def scene_path(self):
         return SCENES / f"{self.scene}.yaml"
@@ -98,6 +100,11 @@ def cases():
                          f"dam break, fixed dt = {f:g} x the load-time limit 0.4 h/c0 (allow_unstable_dt)", expect,
                          both=["time.allow_unstable_dt=true"], dt_factor=f,
                          checks=(_hammer(10),) if expect == STABLE else ()))
+    for scene in ("dam_break", "still_water"):
+        for f in (1.1, 1.2, 1.3, 1.4):
+            rows.append(Case(f"{scene.replace('_', ' ')}, dt = {f:g} x limit", "fixed dt sweep", scene,
+                             f"{scene.replace('_', ' ')}, fixed dt = {f:g} x the limit, where the onset lies",
+                             EITHER, both=["time.allow_unstable_dt=true"], dt_factor=f, full_only=True))
     rows.append(Case("dt = 1.5 x limit, not allowed", "fixed dt sweep", "dam_break",
                      "dam break, fixed dt above the limit without allow_unstable_dt", REFUSED, dt_factor=1.5))
     rest = (("max_speed_over_sqrt_gH", "<", 0.01, "spurious speeds below 1% of sqrt(g H), the issue's criterion"),
@@ -128,8 +135,9 @@ def cases():
                      "tall dam break onto a wall with the Monaghan (2000) tensile correction", STABLE,
                      full=["resolution.dx=0.01"], both=["physics.tensile_correction=true"],
                      checks=(_hammer(10), NO_LEAK),
-                     known="the correction's extra repulsion raises the impact compression to ~31% (30% bound; 21% "
-                           "without it); on an earlier core a splashing particle fell below 0.5 rho0 at t = 0.95 s"))
+                     known="with the correction a splashing particle's density falls below 0.5 rho0 near t = 0.95 s "
+                           "and the density band stops the run (on one version of the core it stayed stable, at "
+                           "31% peak compression); without the correction the same run is stable at 21%"))
     deck = "structures=[{name: deck, min: [1.2, 0.22], max: [1.5, 0.24], density_relaxation: %s}]"
     for relax in ("false", "true"):
         on = "on" if relax == "true" else "off"
@@ -157,8 +165,9 @@ def cases():
                      "commands", STABLE, both=["wavemakers[0].script={kind: none}"], control=at_limits(),
                      checks=(("commands_rejected", ">", 0, "out-of-range, inf and NaN set-points are refused"),
                              NO_LEAK), known=PISTON_LEAK))
-    speed_known = ("spurious speeds reach 1.2-1.5% of sqrt(gH) (dx = 20 and 12.5 mm): a few particles near the "
-                   "walls in the first 0.1 s, later in the interior, as the lattice rearranges")
+    speed_known = ("spurious speeds reach 1.4-1.8% of sqrt(gH) (dx = 20, 12.5 and 10 mm; not less when finer): a "
+                   "few particles near the walls in the first 0.1 s, later in the interior, as the lattice "
+                   "rearranges")
     rows.append(Case("still water 10 s", "long rest", "still_water",
                      "0.2 m of still water for 10 s: speed < 1% sqrt(gH), surface fixed", STABLE,
                      full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=speed_known))

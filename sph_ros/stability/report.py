@@ -13,6 +13,8 @@ def _num(v, fmt):
 
 def _expected(row):
     e = row["expect"]
+    if e == "either":
+        return "either (not asserted)"
     return e if isinstance(e, str) else "caught: " + " or ".join(e)
 
 

@@ -9,7 +9,7 @@ from multiprocessing import get_context
 from pathlib import Path
 
 from . import report
-from .cases import REFUSED, STABLE, cases
+from .cases import EITHER, REFUSED, STABLE, cases
 from .runner import run_case
 
 
@@ -24,6 +24,8 @@ def add_arguments(p):
 
 def outcome_as_expected(row):
     e = row["expect"]
+    if e == EITHER:
+        return True
     if e == STABLE:
         return row["outcome"] == "stable"
     if e == REFUSED:
@@ -50,7 +52,7 @@ def _run(args):
 
 def run_suite(quick, only=(), workers=None):
     """Run the rows (in the order of cases()); each row gets 'as_expected'."""
-    names = [c.name for c in cases() if not only or any(o in c.name for o in only)]
+    names = [c.name for c in cases() if (not only or any(o in c.name for o in only)) and not (quick and c.full_only)]
     workers = max(1, min(workers or os.cpu_count() or 1, len(names)))
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn"), initializer=_one_thread) as pool:
         rows = list(pool.map(_run, [(n, quick) for n in names]))
