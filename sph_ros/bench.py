@@ -30,12 +30,10 @@ T_FLOW = {2: 0.25, 3: 0.15}  # s: the front has run about one column width (T = 
 PEER = ROOT / "benchmarks" / "pysph_dam_break_2d.py"
 DEFAULT_PEER_PYTHON = "/tmp/pysph-venv/bin/python"
 
-# (dim, coarse dx, k): fine dx = coarse dx / k. 2D sizes ~23k, 82k, 177k, 309k, 477k particles;
-# 3D ~54k, 95k, 412k.
-FULL = [(2, 0.0105, 1), (2, 0.0105, 2), (2, 0.0105, 3), (2, 0.0105, 4), (2, 0.0105, 5),
-        (3, 0.029, 2), (3, 0.023, 2), (3, 0.0195, 3)]
+# (dim, coarse dx, k): fine dx = coarse dx / k. 2D sizes ~23k, 82k, 309k, 477k particles; 3D ~54k, 95k, 412k.
+FULL = [(2, 0.0105, 1), (2, 0.0105, 2), (2, 0.0105, 4), (2, 0.0105, 5), (3, 0.029, 2), (3, 0.023, 2), (3, 0.0195, 3)]
 QUICK = [(2, 0.021, 1), (2, 0.021, 2), (3, 0.04, 2)]
-PARTICLE_STEPS = {2: 2e7, 3: 1e7}  # work per timed window (full run; quick: a tenth)
+PARTICLE_STEPS = {2: 1e7, 3: 5e6}  # work per timed window (full run; quick: a tenth)
 
 
 def add_arguments(p):
@@ -145,6 +143,7 @@ def _window(s, steps, threads):
     listed = 0.5 * (pairs0 + pairs1)
     within = 0.5 * (within0 + within1)
     return {"threads": threads, "steps": steps, "wall_s": wall, "cpu_s": cpu, "particle_steps_per_s": steps * n / wall,
+            "particle_steps_per_cpu_s": steps * n / cpu,  # on 1 thread: the rate had it had a core to itself
             "pairs_listed_per_particle": listed / n, "pairs_within_2h_per_particle": within / n,
             "pair_interactions_per_s": 2 * within * steps / wall,  # two rate evaluations per step
             "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0}
@@ -373,8 +372,9 @@ def markdown(r):
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
              "pairs/particle (listed, <2h) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
-             "B/particle-step (model) | share of bandwidth | peak RSS B/particle | 1T CPU/wall |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "B/particle-step (model) | share of bandwidth | peak RSS B/particle | 1T CPU/wall | "
+             "M particle-steps per CPU-s 1T |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for c in r["cases"]:
         t2, t1 = c["threads_2"], c["threads_1"]
         bps = c["bytes_per_particle_step"]
@@ -385,7 +385,7 @@ def markdown(r):
             f"{t2['pairs_within_2h_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
             f"{t2['neighbour_builds']} | {1e9 / t2['particle_steps_per_s']:.0f} | {bps:.0f} | "
             f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} | "
-            f"{t1['cpu_s'] / t1['wall_s']:.2f} |")
+            f"{t1['cpu_s'] / t1['wall_s']:.2f} | {t1['particle_steps_per_cpu_s'] / 1e6:.2f} |")
     lines += ["", "Start-up (spawn to first step done; cold = empty Numba cache, so it includes the JIT compile):", ""]
     for d, s in r["startup"].items():
         lines.append(f"- {d}: cold {s['cold']['spawn_to_stepping_s']:.1f} s, warm {s['warm']['spawn_to_stepping_s']:.1f} s")

@@ -77,7 +77,7 @@ def test_blow_up_is_reported_in_summary_and_log(tmp_path):
     status = _last_diagnostic(out)
     assert status.level == 2 and status.message == reason  # diagnostic_msgs ERROR
     times = _clouds(out)
-    assert times[-1] <= summary["sim_time_s"] < times[-1] + 2 * EVERY
+    assert times[-1] - 1e-9 <= summary["sim_time_s"] < times[-1] + 2 * EVERY  # log times are whole ns
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
@@ -96,7 +96,7 @@ def test_signal_stops_cleanly(tmp_path, sig):
     status = _last_diagnostic(out)
     assert status.level == 1 and status.message == summary["reason"]  # WARN
     times = _clouds(out)
-    assert times[-1] <= summary["sim_time_s"] < times[-1] + 2 * EVERY
+    assert times[-1] - 1e-9 <= summary["sim_time_s"] < times[-1] + 2 * EVERY  # log times are whole ns
     assert (out / "measurements.csv").read_text().count("\n") >= len(times) - 1
 
 
@@ -173,4 +173,4 @@ def test_failing_write(tmp_path, monkeypatch):
     assert "No space left on device" in summary["reason"] and "writing outputs" in summary["reason"]
     assert json.loads((out / "summary.json").read_text())["verdict"] == "failed"
     times = _clouds(out)
-    assert 0.0 < times[-1] <= summary["sim_time_s"]
+    assert 0.0 < times[-1] <= summary["sim_time_s"] + 1e-9

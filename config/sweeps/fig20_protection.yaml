@@ -3,13 +3,14 @@ description: >
   The seed's Fig. 20: force and overturning moment on the column behind a dike (4 cm high) and behind
   a row of short columns (8 cm high) at several distances, normalised by the unprotected column
   (0.16 m of water behind the gate). distance = from the barrier's downstream face to the column's
-  upstream face (x = 0.9 m). Default params: dx = 4 cm (structures at dx/2), which finishes on a
-  2-core machine (about a minute a run); `--profile seed` runs the seed's dx = 2.25 cm with
-  structures at 1.125 cm.
-params: {dx: 0.04}
+  upstream face (x = 0.9 m). Default params: dx = 3 cm (structures at dx/2), which finishes on a
+  2-core machine (1-3 minutes a run); at 4 cm the 0.16 m of water is 4 particles deep and the
+  barriers stop nearly all of it. `--profile seed` runs the seed's dx = 2.25 cm with structures at
+  1.125 cm.
+params: {dx: 0.03}
 profiles:
   seed: {dx: 0.0225}
-t_end: 0.8
+t_end: 1.0
 set:
   - "resolution.dx={dx}"
   - "structures[0].dx={dx / 2}"

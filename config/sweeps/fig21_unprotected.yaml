@@ -1,12 +1,12 @@
 name: fig21_unprotected
 description: >
   The seed's Fig. 21: peak force and overturning moment on the unprotected column against the height
-  of the water behind the gate (the wave height). Default params: dx = 4 cm (structures at dx/2);
+  of the water behind the gate (the wave height). Default params: dx = 3 cm (structures at dx/2);
   `--profile seed` runs the seed's dx = 2.25 cm with the column at 1.125 cm.
-params: {dx: 0.04}
+params: {dx: 0.03}
 profiles:
   seed: {dx: 0.0225}
-t_end: 0.8
+t_end: 1.0
 set:
   - "resolution.dx={dx}"
   - "structures[0].dx={dx / 2}"

@@ -5,6 +5,7 @@ queue before each step, so a burst of commands within one step collapses to its 
 and the paddle follows it through PistonDrive's stroke-, velocity- and acceleration-limited filter."""
 import collections
 import threading
+import time
 
 
 class CommandInbox:
@@ -36,8 +37,12 @@ class CommandInbox:
         def late():
             return [n for n, c in self.received.items() if c <= counts[n]]
 
+        end = time.monotonic() + timeout
         with self.cond:
-            self.cond.wait_for(lambda: not late() or wake(), timeout)
+            # in slices, so that a signal handler's stop (seen by wake) is noticed within 0.1 s
+            while not (self.cond.wait_for(lambda: not late() or wake(), min(0.1, max(0.0, end - time.monotonic())))
+                       or time.monotonic() >= end):
+                pass
             return late()
 
     def notify(self):

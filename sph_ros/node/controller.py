@@ -21,7 +21,7 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from ..core.wavemaker import Script  # noqa: E402
 from ..io import topics as tp  # noqa: E402
-from ..scene import SceneError, load_scene  # noqa: E402
+from ..scene import load_scene  # noqa: E402
 from ..scene.derived import water_depth  # noqa: E402
 from ..scene.schema import SCRIPTS, OneOf, validate  # noqa: E402
 from .ros_types import RELIABLE  # noqa: E402

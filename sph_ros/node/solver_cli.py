@@ -13,7 +13,8 @@ def add_arguments(p):
     p.add_argument("--rerun-serve", action="store_true",
                    help="host a Rerun server on 127.0.0.1:9876 (parameter rerun_serve)")
     p.epilog = ("ROS arguments follow --ros-args, e.g. --ros-args -p real_time_factor:=1.0 "
-                "--params-file config/solver_params.yaml; the options above take precedence over them.")
+                "--params-file config/solver_params.yaml (every parameter, with its meaning and default); "
+                "the options above take precedence over them.")
 
 
 def main(args):
@@ -33,7 +34,7 @@ def main(args):
     try:
         node = SolverNode(parameter_overrides=settings.parameter_list(
             **{k: v for k, v in values.items() if v is not None}))
-    except (SceneError, settings.SettingsError) as e:
+    except (SceneError, settings.SettingsError, OSError) as e:
         print(f"sph-ros solver: {e}", file=sys.stderr)
         rclpy.try_shutdown()
         return 2

@@ -27,18 +27,16 @@ from .. import ros_env
 
 ros_env.apply_defaults()
 
-import rclpy  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.serialization import deserialize_message  # noqa: E402
-from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from ..core.solver import BlowUp  # noqa: E402
 from ..io import messages as msg  # noqa: E402
 from ..io import topics as tp  # noqa: E402
-from ..scene import SceneError, load_scene  # noqa: E402
+from ..scene import load_scene  # noqa: E402
 from ..simulation import Simulation  # noqa: E402
 from . import settings  # noqa: E402
 from .commands import CommandInbox  # noqa: E402

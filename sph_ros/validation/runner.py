@@ -2,6 +2,7 @@
 import math
 import time
 import traceback
+from pathlib import Path
 
 from ..core.solver import BlowUp
 from ..scene import load_scene
@@ -48,6 +49,8 @@ def _run(case, dx, out_dir, t_end, overrides):
         status, reason = "unstable", str(e)
     wall = time.perf_counter() - wall0
     summary = sim.close("unstable" if status != "ok" else None, reason)
+    if case.track:
+        (Path(out_dir) / "track.csv").write_text("t,value\n" + "".join(f"{a!r},{b!r}\n" for a, b in tracks))
     row = {"case": case.name, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"), "overrides": overrides,
            "status": summary["verdict"], "reason": summary["reason"],
            "particles": summary["particles"]["fluid"] + summary["particles"]["boundary"],
