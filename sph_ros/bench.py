@@ -101,7 +101,9 @@ def _flowing_solver(dim, dx_c, k, out, seed=1):
                         pid=np.zeros(n, np.int64))
     allp = ParticleSet.concat([fluid, walls])
     allp.pid = np.arange(allp.n, dtype=np.int64)
-    return Solver(dataclasses.replace(setup, particles=allp))
+    setup = dataclasses.replace(setup, particles=allp)
+    del parts, walls, fluid, allp, pos  # only the setup's particles and the solver's copy remain
+    return Solver(setup)
 
 
 def _pairs_within(s):

@@ -8,6 +8,7 @@ Only unset variables are filled in, so a user's own choice always wins:
 """
 import os
 import sys
+import warnings
 from pathlib import Path
 
 PROFILE = Path(__file__).parent / "data" / "fastdds_profile.xml"
@@ -22,11 +23,11 @@ DEFAULTS = {
 def apply_defaults(environ=os.environ):
     """Set each unset variable of DEFAULTS; returns {name: value} of those it set.
 
-    Raises RuntimeError if rclpy is already imported, since the middleware reads them only at start."""
-    if environ is os.environ and "rclpy" in sys.modules:
-        unset = [k for k in DEFAULTS if k not in environ]
-        if unset:
-            raise RuntimeError(f"rclpy was imported before sph_ros.ros_env.apply_defaults(); {unset} not applied")
+    Warns if rclpy was imported first: the middleware may have read its environment already (the
+    variables still reach child processes)."""
     applied = {k: v for k, v in DEFAULTS.items() if not environ.get(k)}
+    if applied and environ is os.environ and "rclpy" in sys.modules:
+        warnings.warn(f"rclpy was imported before sph_ros.ros_env.apply_defaults(): {sorted(applied)} may not "
+                      "apply to this process; import sph_ros.ros_env first", RuntimeWarning, stacklevel=2)
     environ.update(applied)
     return applied

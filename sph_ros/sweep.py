@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .scene import SceneError, load_scene
+from .scene import SceneError
 
 TABLE = "sweep.csv"
 DONE = ("stable", "unstable")  # verdicts of a run that reached its end: not run again
@@ -122,7 +122,8 @@ def load_sweep(path, profile=None):
             raise SweepError(f"{where}: needs `scene` (a scene file, relative to the sweep file)")
         extra = set(block) - {"scene", "params", "axes", "set"}
         if extra:
-            raise SweepError(f"{where}: unknown field(s) {', '.join(sorted(extra))} (allowed: scene, params, axes, set)")
+            raise SweepError(f"{where}: unknown field(s) {', '.join(sorted(extra))} "
+                             "(allowed: scene, params, axes, set)")
         scene = (path.parent / block["scene"]).resolve()
         if not scene.is_file():
             raise SweepError(f"{where}.scene: {scene} does not exist")
@@ -223,7 +224,7 @@ def tabulate(doc, runs, results, out):
     base = doc.get("normalise_by")
     if base:
         ref = [row for row in rows if all(str(row.get(k)) == str(v) for k, v in base.items())]
-        if ref and ref[0]["peak_force_N"] != "":
+        if ref and ref[0]["peak_force_N"] != "" and ref[0]["peak_force_N"] > 0 and ref[0]["peak_moment_Nm"] > 0:
             for row in rows:
                 if row["peak_force_N"] != "":
                     row["force_ratio"] = row["peak_force_N"] / ref[0]["peak_force_N"]

@@ -52,7 +52,8 @@ def test_green_water_deck_matches_the_seed_set_up():
     gauges = [g["x"] for g in s["measurements"]["gauges"]]
     assert gauges == pytest.approx(np.arange(4.5, 11.51, 0.5))
     segs = s["wavemakers"][0]["script"]["segments"]
-    assert [(g["period"], g["cycles"]) for g in segs] == [(1.0, 2), (1.5, 2.5)] and segs[1]["stroke"] > segs[0]["stroke"]
+    assert [(g["period"], g["cycles"]) for g in segs] == [(1.0, 2), (1.5, 2.5)]
+    assert segs[1]["stroke"] > segs[0]["stroke"]
 
 
 def test_yeh_petroff_matches_the_experiment():

@@ -146,16 +146,21 @@ class _Builder:
             self.add(faces, STRUCTURE, k, ds, s["density_relaxation"])
 
     def pistons(self):
+        """The paddle reaches `layers` spacings into the floor, so water cannot slip under it as it
+        moves (boundary particles do not interact with each other); only its wetted part has area."""
+        below = self.layers * self.ds
+        floor = self.lo[-1]
         for k, w in enumerate(self.scene["wavemakers"]):
             x = w["x"]
             if self.dim == 2:
-                self.add([self.faces_2d([x, self.lo[1]], [x, self.hi[1]], [1, 0], self.ds)], PISTON, k)
+                face = self.faces_2d([x, floor - below], [x, self.hi[1]], [1, 0], self.ds)
             else:
                 Y, Z = np.eye(3)[1], np.eye(3)[2]
-                o = np.array([x, self.lo[1], self.lo[2]])
+                o = np.array([x, self.lo[1], floor - below])
                 e = self.hi - self.lo
-                self.add([_face(o, [Y, Z], [e[1], e[2]], np.eye(3)[0], self.ds,
-                                self.layers)], PISTON, k)
+                face = _face(o, [Y, Z], [e[1], e[2] + below], np.eye(3)[0], self.ds, self.layers)
+            pts, nrm, area = face
+            self.add([(pts, nrm, np.where(pts[:, -1] > floor, area, 0.0))], PISTON, k)
 
     def fluid(self):
         sc = self.scene

@@ -64,7 +64,8 @@ def _hydrostatic(scene, records, tracks):
                        "box_force_exact": f_box, "pressure_rel_errors": p_err, "gauge_eta_m": eta},
             "curves": {"xlabel": "t [s]", "ylabel": "F / F_exact",
                        "lines": [("wall F_x", t.tolist(), (fx / f_wall).tolist()),
-                                 ("box F_z", t.tolist(), (fz / f_box).tolist())], "refs": [("exact", [0, t_end], [1, 1])]}}
+                                 ("box F_z", t.tolist(), (fz / f_box).tolist())],
+                       "refs": [("exact", [0, t_end], [1, 1])]}}
 
 
 # --- dam break ----------------------------------------------------------------------------------
@@ -216,7 +217,8 @@ def _yeh_petroff(scene, records, tracks):
 
 CASES = [
     Case("hydrostatic_2d", "Hydrostatics: wall and submerged-box forces, pressure, surface",
-         SCENES / "hydrostatic_2d.yaml", "rho0 g (H - z); F = rho0 g H^2/2 on the wall; rho0 g (H - 0.1) 0.2 on the box",
+         SCENES / "hydrostatic_2d.yaml",
+         "rho0 g (H - z); F = rho0 g H^2/2 on the wall; rho0 g (H - 0.1) 0.2 on the box",
          {"wall_force": "|mean F_x / (rho0 g H^2/2) - 1| over the second half of the run",
           "box_force": "|mean F_z / (-rho0 g (H - 0.1) 0.2) - 1| over the second half",
           "pressure_rms": "RMS over the 3 probes of mean P / rho0 g (H - z) - 1, second half",
@@ -246,7 +248,8 @@ CASES = [
          ROOT / "config" / "seed" / "large_wave_deck_2d.yaml",
          "dam-break front speed 2 sqrt(g H0), H0 the largest water height over the deck's front edge",
          {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U fitted on its first passage across 10-50 % "
-                                      "of the deck, for the overtopping with the largest H0; the seed's own: 2.99/2.88 - 1 = 0.038"},
+                                      "of the deck, for the overtopping with the largest H0; the seed's "
+                                      "own: 2.99/2.88 - 1 = 0.038"},
          quick=[0.06, 0.05, 0.04], full=[0.04, 0.03, 0.02], t_end_quick=3.5, t_end_full=3.5,
          seed="front speed 2.99 +/- 0.06 m/s against the dam-break value 2.88 +/- 0.07 m/s",
          track=_deck_front, evaluate=_deck),

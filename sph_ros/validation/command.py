@@ -37,7 +37,8 @@ def validate(out, quick, names=None, log=print):
             log(f"{case.name} {row['label']}: {row['particles']} particles, {row['wall_time_s']:.1f} s, "
                 f"{row['status']}, {head} = {row['errors'].get(head, float('nan')):.4g}"
                 + (f" ({row['reason']})" if row["reason"] else ""))
-    meta = {"command": "sph-ros validate" + (" --quick" if quick else "") + (f" --cases {' '.join(names)}" if names else ""),
+    command = "sph-ros validate" + (" --quick" if quick else "") + (f" --cases {' '.join(names)}" if names else "")
+    meta = {"command": command,
             "mode": "quick" if quick else "full", "started": started, "total_wall_s": time.perf_counter() - t0,
             "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1))}
     orders = report.summarise(cases, rows)

@@ -3,8 +3,6 @@ log-log axes per case, and each case's finest run against its reference)."""
 import json
 import math
 
-import numpy as np
-
 from . import metrics as mt
 
 
@@ -58,14 +56,19 @@ def write_markdown(path, cases, rows, orders, meta, plots):
         vals = [(r["label"], r["values"]) for r in mine if r["values"]]
         if vals:
             label, v = vals[-1]
-            lines += [f"Values at {label}: " + ", ".join(f"{k} = {_fmt(x) if not isinstance(x, (dict, list)) else _fmt_any(x)}"
-                                                       for k, x in v.items()), ""]
+            shown = (f"{k} = {_fmt_any(x) if isinstance(x, (dict, list)) else _fmt(x)}" for k, x in v.items())
+            lines += [f"Values at {label}: " + ", ".join(shown), ""]
         for r in mine:
             if r["status"] != "stable" or r.get("evaluation_error"):
                 lines += [f"- {r['label']}: {r['status']} {r['reason']} {r.get('evaluation_error', '')}".rstrip()]
         for name in plots.get(case.name, []):
             lines += [f"![{name}]({name})", ""]
     path.write_text("\n".join(lines) + "\n")
+
+
+def _positive(v):
+    """Plottable on a log axis."""
+    return v is not None and math.isfinite(v) and v > 0
 
 
 def _fmt_any(x):
@@ -88,7 +91,7 @@ def plot(out_dir, cases, rows, curves):
         fig, ax = plt.subplots(figsize=(5.5, 4))
         for m in case.metrics:
             pts = [(r["wall_time_s"], r["errors"].get(m)) for r in mine]
-            pts = [(w, e) for w, e in pts if e is not None and math.isfinite(e) and e > 0 and math.isfinite(w) and w > 0]
+            pts = [(w, e) for w, e in pts if _positive(e) and _positive(w)]
             if pts:
                 ax.loglog(*zip(*pts), "o-", label=m)
         ax.set_xlabel("wall time [s]")
@@ -128,7 +131,7 @@ def _overview(plt, out_dir, cases, rows):
     for case in cases:
         m = next(iter(case.metrics))
         pts = [(r["wall_time_s"], r["errors"].get(m)) for r in rows if r["case"] == case.name]
-        pts = [(w, e) for w, e in pts if e is not None and np.isfinite(e) and e > 0 and np.isfinite(w) and w > 0]
+        pts = [(w, e) for w, e in pts if _positive(e) and _positive(w)]
         if pts:
             ax.loglog(*zip(*pts), "o-", label=f"{case.name}: {m}")
     ax.set_xlabel("wall time [s]")
