@@ -7,7 +7,7 @@ OUT ?= runs/default
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_LOG_DIR ?= $(CURDIR)/runs/ros_log
 
-.PHONY: run test install clean
+.PHONY: run headless test stability install clean
 
 $(VENV)/.installed: setup.py constraints.txt
 	@$(PYTHON) -c 'import ensurepip, venv' 2>/dev/null || { echo "installing python3-venv"; \
@@ -19,8 +19,18 @@ $(VENV)/.installed: setup.py constraints.txt
 
 install: $(VENV)/.installed
 
+# The ROS 2 solver node on the default scene: publishes every topic, exits at the scene's t_end,
+# leaves $(OUT)/log (rosbag2 + MCAP), recording.rrd, measurements.csv, summary.json.
 run: $(VENV)/.installed
+	rm -rf $(OUT)
+	$(VENV)/bin/sph-ros solver --scene $(SCENE) --out $(OUT)
+
+# The same pipeline with no ROS graph.
+headless: $(VENV)/.installed
 	$(VENV)/bin/sph-ros run $(SCENE) --out $(OUT)
+
+stability: $(VENV)/.installed
+	$(VENV)/bin/sph-ros stability --quick --doc docs/stability.md
 
 test: $(VENV)/.installed
 	$(VENV)/bin/python -m pytest -q

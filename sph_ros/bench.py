@@ -10,6 +10,7 @@ each fluid particle is split into k^d children on its own k-times finer sub-latt
 +-0.1 dx, with the parent's velocity and density, inside the boundary of the fine scene; a few warm-up
 steps follow before timing. At k = 1 the coarse run itself is timed.
 """
+import argparse
 import dataclasses
 import json
 import os
@@ -41,14 +42,8 @@ def add_arguments(p):
     p.add_argument("--out", default="runs/bench", help="folder for bench.json, bench.md and cached states")
     p.add_argument("--peer-python", default=DEFAULT_PEER_PYTHON,
                    help="Python with PySPH installed, for the side-by-side 2D run ('' to skip)")
-    p.add_argument("--child", default=None, help=argparse_hidden())
-    p.add_argument("--case", default=None, help=argparse_hidden())
-
-
-def argparse_hidden():
-    import argparse
-
-    return argparse.SUPPRESS
+    p.add_argument("--child", default=None, help=argparse.SUPPRESS)  # internal: one measurement per process
+    p.add_argument("--case", default=None, help=argparse.SUPPRESS)
 
 
 # --- child processes --------------------------------------------------------------------------------
@@ -158,6 +153,11 @@ def _solver_bytes(s):
 
 
 def child_case(spec, out, quick):
+    import numba  # noqa: F401 (the baseline below includes the interpreter, numpy, Numba and the project)
+
+    from .core import solver  # noqa: F401
+    from .scene import geometry  # noqa: F401
+
     dim, dx_c, k = spec
     base_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     s = _flowing_solver(dim, dx_c, k, out)
@@ -374,7 +374,7 @@ def markdown(r):
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
              "pairs/particle (listed, <2h) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
-             "B/particle-step (model) | share of bandwidth | peak RSS B/particle | 1T CPU/wall | "
+             "B/particle-step (model) | share of bandwidth | peak RSS B/particle (above imports) | 1T CPU/wall | "
              "M particle-steps per CPU-s 1T |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for c in r["cases"]:
@@ -386,11 +386,13 @@ def markdown(r):
             f"{c['speedup_2_over_1']:.2f} | {t2['pairs_listed_per_particle']:.1f}, "
             f"{t2['pairs_within_2h_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
             f"{t2['neighbour_builds']} | {1e9 / t2['particle_steps_per_s']:.0f} | {bps:.0f} | "
-            f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} | "
+            f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} "
+            f"({(c['peak_rss_bytes'] - c['rss_before_particles_bytes']) / c['particles']:.0f}) | "
             f"{t1['cpu_s'] / t1['wall_s']:.2f} | {t1['particle_steps_per_cpu_s'] / 1e6:.2f} |")
     lines += ["", "Start-up (spawn to first step done; cold = empty Numba cache, so it includes the JIT compile):", ""]
     for d, s in r["startup"].items():
-        lines.append(f"- {d}: cold {s['cold']['spawn_to_stepping_s']:.1f} s, warm {s['warm']['spawn_to_stepping_s']:.1f} s")
+        cold, warm = s["cold"]["spawn_to_stepping_s"], s["warm"]["spawn_to_stepping_s"]
+        lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
     lines.append("")
     p = r["peer"]
     if p is None or "skipped" in p:
@@ -398,10 +400,12 @@ def markdown(r):
     else:
         lines += [f"Side by side, same run: {p['code']}, its dam_break_2d example (WCSPH, PEC integrator: one "
                   "rate evaluation per step; ours evaluates twice), h and m from dx, started from its lattice.", "",
-                  "| dx | threads | PySPH particles | PySPH M particle-steps/s | ours particles | ours M particle-steps/s | "
+                  "| dx | threads | PySPH particles | PySPH M particle-steps/s | ours particles | "
+                  "ours M particle-steps/s | "
                   "ours / PySPH |", "| --- | --- | --- | --- | --- | --- | --- |"]
         for q in p["runs"]:
-            lines.append(f"| {q['dx']:.4g} | {q['threads']} | {q['particles']} | {q['particle_steps_per_s'] / 1e6:.2f} | "
+            lines.append(f"| {q['dx']:.4g} | {q['threads']} | {q['particles']} | "
+                         f"{q['particle_steps_per_s'] / 1e6:.2f} | "
                          f"{q['ours_particles']} | {q['ours_particle_steps_per_s'] / 1e6:.2f} | "
                          f"{q['ratio_ours_over_pysph']:.2f} |")
     return "\n".join(lines) + "\n"
@@ -427,8 +431,6 @@ def main(args):
 
 
 if __name__ == "__main__":
-    import argparse
-
     ap = argparse.ArgumentParser(prog="sph-ros bench")
     add_arguments(ap)
     sys.exit(main(ap.parse_args()))

@@ -18,7 +18,7 @@ class Outputs:
         if o["mcap"]:
             self.log = Rosbag2Log(out_dir / "log")
             for topic, typ in tp.published_topics(scene) + list(extra_topics):
-                self.log.add_topic(topic, typ)
+                self.log.add_topic(topic, typ, tp.QOS.get(topic))
         if o["rerun"] or rerun_connect or rerun_serve:
             from .rerun_log import RerunLog  # imported only when a recording is asked for
             self.rerun = RerunLog(path=rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None),

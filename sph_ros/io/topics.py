@@ -12,6 +12,8 @@ CLOCK = "/clock"
 PARTICLES = "/sph/particles"
 JOINTS = "/sph/wavemaker/joint_states"
 DIAGNOSTICS = "/diagnostics"
+# QoS offered where it differs from the reliable default: the cloud is sensor data (REP 2003)
+QOS = {PARTICLES: {"reliability": "best_effort", "depth": 5}}
 
 
 def gauge_topic(name):
