@@ -7,7 +7,7 @@ OUT ?= runs/default
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_LOG_DIR ?= $(CURDIR)/runs/ros_log
 
-.PHONY: run headless test stability install clean
+.PHONY: run headless test stability validate install clean
 
 $(VENV)/.installed: setup.py constraints.txt
 	@$(PYTHON) -c 'import ensurepip, venv' 2>/dev/null || { echo "installing python3-venv"; \
@@ -28,6 +28,9 @@ run: $(VENV)/.installed
 # The same pipeline with no ROS graph.
 headless: $(VENV)/.installed
 	$(VENV)/bin/sph-ros run $(SCENE) --out $(OUT)
+
+validate: $(VENV)/.installed
+	$(VENV)/bin/sph-ros --threads 1 validate --quick --out runs/validation_quick
 
 stability: $(VENV)/.installed
 	$(VENV)/bin/sph-ros stability --quick --doc docs/stability.md

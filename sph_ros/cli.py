@@ -17,7 +17,19 @@ COMMANDS = {
 }
 
 
+def _threads(argv):
+    """--threads, read before any command module imports Numba (its pool size is fixed on import)."""
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--threads", type=int, default=None)
+    n = pre.parse_known_args(argv)[0].threads
+    if n and "numba" not in sys.modules:
+        os.environ["NUMBA_NUM_THREADS"] = str(n)
+    return n
+
+
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    threads = _threads(argv)
     parser = argparse.ArgumentParser(prog="sph-ros", description=__doc__)
     parser.add_argument("--threads", type=int, default=None, help="Numba threads (default: all cores)")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -26,16 +38,14 @@ def main(argv=None):
         p = sub.add_parser(name, help=help_)
         modules[name] = importlib.import_module(mod)
         modules[name].add_arguments(p)
-    argv = sys.argv[1:] if argv is None else argv
     args, rest = parser.parse_known_args(argv)
     if rest and args.command not in ("solver", "controller"):
         parser.error(f"unrecognized arguments: {' '.join(rest)}")
     args.ros_args = rest
-    if args.threads:
-        os.environ["NUMBA_NUM_THREADS"] = str(args.threads)
+    if threads:
         import numba
 
-        numba.set_num_threads(args.threads)
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     return modules[args.command].main(args)
 
 
