@@ -5,7 +5,7 @@ import numpy as np
 
 from ..core.eos import seed_c0
 
-BYTES_PER_PARTICLE = {2: 700, 3: 1000}  # working set of the solver, measured at 400k particles
+BYTES_PER_PARTICLE = {2: 1050, 3: 1150}  # peak resident set per particle, measured at 300k-400k
 
 
 def spacing(scene):
