@@ -7,7 +7,7 @@ OUT ?= runs/default
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_LOG_DIR ?= $(CURDIR)/runs/ros_log
 
-.PHONY: run headless test stability validate install clean
+.PHONY: run headless test stability validate bench install clean
 
 $(VENV)/.installed: setup.py constraints.txt
 	@$(PYTHON) -c 'import ensurepip, venv' 2>/dev/null || { echo "installing python3-venv"; \
@@ -31,6 +31,9 @@ headless: $(VENV)/.installed
 
 validate: $(VENV)/.installed
 	$(VENV)/bin/sph-ros --threads 1 validate --quick --out runs/validation_quick
+
+bench: $(VENV)/.installed
+	$(VENV)/bin/sph-ros bench --out runs/bench
 
 stability: $(VENV)/.installed
 	$(VENV)/bin/sph-ros stability --quick --doc docs/stability.md

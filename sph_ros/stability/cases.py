@@ -84,8 +84,9 @@ def _hammer(k):
 
 
 NO_LEAK = ("penetrations", "<", 1, "no fluid particle found past a wall, structure or piston face")
-PISTON_LEAK = ("fluid squeezed between the piston's lowest particles and the floor is dragged under the paddle "
-               "(found past the piston face, at z < 0)")
+PISTON_LEAK = ("under bang-bang set-points at the velocity and acceleration limits (1 m/s, 10 m/s^2), 1-2 fluid "
+               "particles end up past the piston face during the fastest reversals; not yet diagnosed (the "
+               "leak under the paddle's foot is gone since the paddle reaches into the floor)")
 
 
 def cases():
@@ -155,11 +156,11 @@ def cases():
                      both=[deck % "true", "guards.max_penetrations=0"]))
     rows.append(Case("amplitude 0.9 depth", "extreme wavemaker", "wave_flume",
                      "sine, amplitude 0.18 m in 0.2 m of water, T = 2 s", STABLE, quick=["time.t_end=3.0"],
-                     checks=(NO_LEAK,), known=PISTON_LEAK))
+                     checks=(NO_LEAK,)))
     rows.append(Case("abrupt command steps", "extreme wavemaker", "wave_flume",
                      "external set-points jumping 0 -> +0.9 -> -0.9 -> +0.9 -> 0 x stroke, 50 Hz", STABLE,
                      both=["wavemakers[0].script={kind: none}", "time.t_end=5.0"], control=StepCommands(),
-                     checks=(NO_LEAK,), known=PISTON_LEAK))
+                     checks=(NO_LEAK,)))
     rows.append(Case("commands at the limits", "extreme wavemaker", "wave_flume",
                      "bang-bang at +-stroke every 0.4 s, at 1 m/s and 10 m/s^2, plus out-of-range, inf and NaN "
                      "commands", STABLE, both=["wavemakers[0].script={kind: none}"], control=at_limits(),
