@@ -99,11 +99,7 @@ def plot(out_dir, cases, rows, curves):
         ax.set_title(case.name, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
-        name = f"{case.name}_error_vs_time.png"
-        fig.tight_layout()
-        fig.savefig(out_dir / name, dpi=110)
-        plt.close(fig)
-        names.append(name)
+        names.append(_save(plt, fig, out_dir, f"{case.name}_error_vs_time.png"))
         cur = curves.get(case.name)
         if cur:
             fig, ax = plt.subplots(figsize=(6, 4))
@@ -115,11 +111,7 @@ def plot(out_dir, cases, rows, curves):
             ax.set_ylabel(cur["ylabel"])
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=7)
-            name = f"{case.name}_against_reference.png"
-            fig.tight_layout()
-            fig.savefig(out_dir / name, dpi=110)
-            plt.close(fig)
-            names.append(name)
+            names.append(_save(plt, fig, out_dir, f"{case.name}_against_reference.png"))
         files[case.name] = names
     _overview(plt, out_dir, cases, rows)
     return files
@@ -138,6 +130,12 @@ def _overview(plt, out_dir, cases, rows):
     ax.set_ylabel("error (headline metric)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
+    _save(plt, fig, out_dir, "error_vs_wall_time.png")
+
+
+def _save(plt, fig, out_dir, name):
+    """Write a figure as a PNG in out_dir and return its file name."""
     fig.tight_layout()
-    fig.savefig(out_dir / "error_vs_wall_time.png", dpi=110)
+    fig.savefig(out_dir / name, dpi=110)
     plt.close(fig)
+    return name
