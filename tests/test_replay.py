@@ -29,6 +29,12 @@ def same_cdr(received, logged):
     return 0 <= pad < 4 and received[:len(logged)] == logged and not any(received[len(logged):])
 
 
+def _in_order_subset(heard, logged_data):
+    """Every message heard is one of the logged ones, in the logged order."""
+    it = iter(logged_data)
+    return all(any(same_cdr(got, want) for want in it) for got in heard)
+
+
 @pytest.fixture(scope="module")
 def logged(tmp_path_factory):
     out = tmp_path_factory.mktemp("replay") / "run"
@@ -51,14 +57,18 @@ def test_replay_reproduces_the_log_in_order_with_stamps(logged):
         subprocess.run([sys.executable, "-m", "sph_ros.cli", "replay", str(folder), "--rate", str(RATE),
                         "--wait", "60"], env=env, check=True, timeout=120)
         wall = time.perf_counter() - t0
-        total = len(messages)
-        listener.wait_until(lambda: sum(len(listener.messages(t)) for t in topics) >= total, 30, "every message")
+        reliable = [t for t in topics if t not in tp.QOS]  # the cloud is best effort: it may drop, not reorder
+        total = sum(m.topic in reliable for m in messages)
+        listener.wait_until(lambda: sum(len(listener.messages(t)) for t in reliable) >= total, 30,
+                            "every message on the reliable topics")
         for topic in topics:
             heard = listener.messages(topic)
             logged_data = [m.data for m in messages if m.topic == topic]
-            assert len(heard) == len(logged_data), topic
-            for got, want in zip(heard, logged_data):
-                assert same_cdr(got, want), topic
+            if topic in reliable:
+                assert len(heard) == len(logged_data), topic
+                assert all(same_cdr(got, want) for got, want in zip(heard, logged_data)), topic
+            else:
+                assert heard and _in_order_subset(heard, logged_data), topic
     finally:
         listener.close()
     # original timing: the log's span, played at RATE, cannot take less wall time than span / RATE
