@@ -88,27 +88,25 @@ class Simulation:
             self.next_particles += self.particles_every * max(
                 1, math.floor((t - self.next_particles) / self.particles_every) + 1)
 
-    def _send(self, topic, t, cdr):
+    def _publish(self, topic, cdr):
+        """Hand a message to the node (no-op headless); the outputs log it separately."""
         if self.publish:
             self.publish(topic, cdr)
-        self.outputs.write(topic, t, cdr)
 
     def sample(self):
         rec = self.measure.sample()
         self.max_density_error = max(self.max_density_error, self.solver.density_error())
         self.records.append(rec)
         messages = tp.record_messages(rec)
-        if self.publish:
-            for topic, cdr in messages:
-                self.publish(topic, cdr)
+        for topic, cdr in messages:
+            self._publish(topic, cdr)
         self.outputs.sample(rec, messages)
 
     def particles(self):
         t = self.solver.t
         fields = tp.cloud_fields(self.solver, self.include_boundary)
         cdr = tp.cloud_message(t, fields)
-        if self.publish:
-            self.publish(tp.PARTICLES, cdr)
+        self._publish(tp.PARTICLES, cdr)
         self.outputs.particles(t, fields, cdr)
 
     def stats(self):
@@ -124,10 +122,10 @@ class Simulation:
 
     def diagnostics(self):
         t = self.solver.t
-        cdr = tp.diagnostics_message(t, self.stats())
-        if self.publish:
-            self.publish(tp.DIAGNOSTICS, cdr)
-        self.outputs.diagnostics(t, self.stats(), cdr)
+        stats = self.stats()
+        cdr = tp.diagnostics_message(t, stats)
+        self._publish(tp.DIAGNOSTICS, cdr)
+        self.outputs.diagnostics(t, stats, cdr)
 
     def summary(self):
         s = self.solver
