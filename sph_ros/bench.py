@@ -102,7 +102,7 @@ def _flowing_solver(dim, dx_c, k, out, seed=1):
 
 
 def _pairs_within(s):
-    """Listed pairs closer than 2 h_ij (what the pair loops actually interact)."""
+    """Listed pairs closer than 2 h_ij (what the pair loops actually interact), each pair once."""
     from numba import njit, prange
 
     @njit(parallel=True, cache=True)
@@ -142,7 +142,7 @@ def _window(s, steps, threads):
     return {"threads": threads, "steps": steps, "wall_s": wall, "cpu_s": cpu, "particle_steps_per_s": steps * n / wall,
             "particle_steps_per_cpu_s": steps * n / cpu,  # on 1 thread: the rate had it had a core to itself
             "pairs_listed_per_particle": listed / n, "pairs_within_2h_per_particle": within / n,
-            "pair_interactions_per_s": 2 * within * steps / wall,  # two rate evaluations per step
+            "pair_interactions_per_s": 2 * within * steps / wall,  # each pair once, two rate evaluations a step
             "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0}
 
 
@@ -235,7 +235,7 @@ def streamed_bytes_per_particle_step(case):
     v = 8 * dim
     eos = 40 * n  # rho in; P, P/rho^2, c, R out
     fluid = nf * (24 + 2 * v + 5 * 8 + 3 * v + 2 * 8 + 2 * v + 7 * 8)  # ptr/split, own data, out, gathered
-    bnd = nb * (16 + 2 * v + 16 + 8)
+    bnd = nb * (8 + 8)  # drho zeroed, then written by the fluid rows' pairs
     pairs = 4 * case["threads_2"]["pairs_listed_per_particle"] * n
     rates = 2 * (eos + fluid + bnd + pairs)
     advance = nf * (9 * v + 5 * v) + n * (32 + 24)  # predictor (saves x^n, v^n) + corrector; densities
@@ -373,7 +373,7 @@ def markdown(r):
              f"Memory bandwidth (fused Numba triad, 24 B/element): {r['bandwidth']['triad_gb_s_1_threads']:.1f} GB/s "
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
-             "pairs/particle (listed, <2h) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
+             "pairs/particle (listed, <2h; each pair once) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
              "B/particle-step (model) | share of bandwidth | peak RSS B/particle (above imports) | 1T CPU/wall | "
              "M particle-steps per CPU-s 1T |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]

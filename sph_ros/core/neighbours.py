@@ -1,12 +1,20 @@
-"""Cell-linked list by counting sort and a Verlet neighbour list with a skin; O(N) per build.
+"""Cell-linked list by counting sort and a half Verlet neighbour list with a skin; O(N) per build.
 
 Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that
 each block is contiguous and neighbours sit close in memory. The neighbour list (CSR, int32) holds
-every pair closer than 2 h_ij + skin; it stays valid while no particle has moved half the skin since
-the build (the solver checks after every position update). Row i runs from ptr[i] to ptr[i+1] - 1 (one
-spare slot per row lets the fill write every candidate and advance only on a hit, without a branch).
-A fluid row lists its fluid neighbours first, up to split[i], then its boundary neighbours; a boundary
-row lists fluid neighbours only.
+every pair closer than 2 h_ij + skin once: fluid row i lists its fluid neighbours j > i (its own cell
+after i, then the forward half of the cell stencil), up to split[i], then all its boundary neighbours;
+boundary rows list nothing (every pair involving water is held by its fluid row). The pair loops add
+each pair's contribution to both particles. The list stays valid while no particle has moved half the
+skin since the build (the solver checks after every position update). Row i runs from ptr[i] to
+ptr[i+1] - 1 (one spare slot per row lets the fill write every candidate and advance only on a hit,
+without a branch).
+
+Stripes make the pair loops' writes to j race-free without atomics or per-thread buffers: the
+fluid rows are cut into stripes of whole x slabs of cells (cell index slowest along x), each at least
+two slabs wide. A pair never spans more than one slab, so a stripe writes only to its own slabs and
+the one on either side, and stripes of the same colour (even or odd) never write to the same
+particle: the loops run the even stripes in parallel, then the odd ones.
 """
 import numpy as np
 from numba import njit, prange
@@ -60,6 +68,9 @@ def counting_sort(keys, start, fill, perm):
         fill[k] += 1
 
 
+NSTRIPES = 32  # stripes per build where the slabs allow: a fixed count keeps the sums' order thread-independent
+
+
 @njit(cache=True, inline="always")
 def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
     three = pos.shape[1] == 3
@@ -80,24 +91,36 @@ def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
 
 
 @njit(parallel=True, cache=True)
-def neighbour_pass(n_fluid, n_active, pos, h, keys, start, ncells, offsets, skin, ptr, nbr, split, fill):
-    """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every active
-    particle: fluid ones from the 3^d cells around it, then, for fluid rows, boundary ones (split[i] between)."""
-    for i in prange(n_active):
-        c = keys[i] if i < n_fluid else keys[i] - ncells
+def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, skin, ptr, nbr, split, fill):
+    """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every fluid
+    row: fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones."""
+    for i in prange(n_fluid):
+        c = keys[i]
         base = ptr[i]
-        n = 0
-        for o in offsets:
+        n = _scan(i, pos, h, i + 1, start[c + 1], skin, nbr, base, fill)
+        for o in forward:
             cc = c + o
             n += _scan(i, pos, h, start[cc], start[cc + 1], skin, nbr, base + n, fill)
         if fill:
             split[i] = base + n
-        if i < n_fluid:
-            for o in offsets:
-                b = ncells + c + o
-                n += _scan(i, pos, h, start[b], start[b + 1], skin, nbr, base + n, fill)
+        for o in offsets:
+            b = ncells + c + o
+            n += _scan(i, pos, h, start[b], start[b + 1], skin, nbr, base + n, fill)
         if not fill:
             ptr[i + 1] = n + 1  # with the spare slot
+
+
+def stripes(start, slab, nslabs, n_fluid, count=NSTRIPES):
+    """Row bounds of up to `count` stripes of whole x slabs (>= 2 slabs each) with about equal fluid rows."""
+    edges = start[np.arange(nslabs + 1) * slab]  # first fluid row of each slab
+    bounds = [0]
+    last = 0
+    for ix in range(2, nslabs - 1):
+        if ix - last >= 2 and edges[ix] >= (len(bounds) * n_fluid) / count and nslabs - ix >= 2:
+            bounds.append(int(edges[ix]))
+            last = ix
+    bounds.append(n_fluid)
+    return np.asarray(bounds, dtype=np.int64)
 
 
 class NeighbourList:
@@ -112,6 +135,8 @@ class NeighbourList:
         self.perm = np.empty(n, dtype=np.int64)
         self.ptr = np.zeros(n + 1, dtype=np.int64)
         self.split = np.zeros(n, dtype=np.int64)
+        self.forward = grid.offsets[grid.offsets > 0]
+        self.stripes = np.array([0, 0], dtype=np.int64)
         self.nbr = np.empty(0, dtype=np.int32)
         self.pos_built = None
         self.scratch = None
@@ -134,17 +159,18 @@ class NeighbourList:
         self._permute([getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys])
         n_fluid = int(self.start[g.ncells])
         n_active = int(self.start[2 * g.ncells])
+        self.stripes = stripes(self.start, int(g.strides[0]), int(g.shape[0]), n_fluid)
         return n_fluid, n_active - n_fluid
 
     def build(self, parts, n_fluid, n_active):
-        """Sorted particles in; CSR neighbour list (ptr, split, nbr) out. Returns the number of pairs listed."""
+        """Sorted particles in; CSR half neighbour list (ptr, split, nbr) out. Returns the number of pairs listed."""
         g = self.grid
-        args = (n_fluid, n_active, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.skin)
+        args = (n_fluid, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.forward, self.skin)
         neighbour_pass(*args, self.ptr, self.nbr, self.split, False)
         self.ptr[0] = 0
-        np.cumsum(self.ptr[1:n_active + 1], out=self.ptr[1:n_active + 1])
-        self.ptr[n_active + 1:] = self.ptr[n_active]
-        size = int(self.ptr[n_active])
+        np.cumsum(self.ptr[1:n_fluid + 1], out=self.ptr[1:n_fluid + 1])
+        self.ptr[n_fluid + 1:] = self.ptr[n_fluid]
+        size = int(self.ptr[n_fluid])
         if size > self.nbr.shape[0]:
             self.nbr = np.empty(int(size * 1.05) + 16, dtype=np.int32)  # 5% for the list to grow into
         neighbour_pass(*args, self.ptr, self.nbr, self.split, True)
@@ -152,4 +178,4 @@ class NeighbourList:
             self.pos_built = np.empty_like(parts.pos)
         np.copyto(self.pos_built, parts.pos)
         self.builds += 1
-        return size - n_active
+        return size - n_fluid

@@ -129,11 +129,8 @@ class Solver:
     def _rates(self):
         s, p, nl = self.setup, self.p, self.nl
         itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.prho2, self.csound)
-        self.pairs.fluid_rates(self.n_fluid, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2, self.csound, nl.ptr,
-                               nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
-        if self.n_boundary:
-            self.pairs.boundary_rates(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.mass, p.h, nl.ptr, nl.nbr,
-                                      self.prm, self.drho)
+        self.pairs.rates(self.n_fluid, self.n_active, nl.stripes, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2,
+                         self.csound, nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
 
     def time_step_bound(self):
         """CFL number times the smallest force / viscous bound of the last rates (Monaghan 1992)."""
@@ -165,8 +162,9 @@ class Solver:
         if s.drives:
             itg.move_pistons(nf, na, p.kind, p.body, p.pos0, self.disp, self.speed, p.pos, p.vel)
         self._keep_list_valid()
+        if s.density == "summation" or self.relaxing:
+            self._sums()
         if s.density == "summation":
-            self._sums(0, nf, False)
             p.rho[:nf] = self.num[:nf]  # density summation, eq. 12
         if self.relaxing:
             self._relax_boundary()
@@ -174,17 +172,16 @@ class Solver:
         self.steps += 1
         self._guard()
 
-    def _sums(self, lo, hi, fluid_only):
+    def _sums(self):
+        """Kernel sums of every active particle: over all neighbours for fluid rows, fluid ones for boundary."""
         p, nl = self.p, self.nl
-        self.pairs.kernel_sums(lo, hi, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.split, nl.nbr, fluid_only, self.num,
-                               self.den)
+        self.pairs.kernel_sums(self.n_fluid, self.n_active, nl.stripes, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.split,
+                               nl.nbr, self.num, self.den)
 
     def _relax_boundary(self):
         """Deck density relaxation (seed eq. 18, as we read it): a flagged boundary particle takes the
         Shepard-averaged density of its fluid neighbours, sum m W / sum (m/rho) W, and rho0 when dry."""
-        nf, na = self.n_fluid, self.n_active
-        self._sums(nf, na, True)
-        sel = slice(nf, na)
+        sel = slice(self.n_fluid, self.n_active)
         flag = self.p.relax[sel] == 1
         wet = self.den[sel] > 1e-3 * self.num[sel].max(initial=0.0) / self.setup.rho0
         rho = self.p.rho[sel]

@@ -3,7 +3,7 @@ import math
 
 from numba import njit
 
-from .kernel import shape
+from .kernel import dshape, shape
 
 
 @njit(cache=True, inline="always")
@@ -58,3 +58,33 @@ def diffusion(delta, mode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, ga
         drho -= rho0 * ((1.0 + rho0 * g * zij / b) ** (1.0 / gamma) - 1.0)
     # r_ji . grad_i W = -fac r2, so the term is -2 drho fac V_j
     return -delta * hij * c0 * 2.0 * drho * fac * r2 / (r2 + 0.01 * hij * hij) * mj / rhoj
+
+
+@njit(cache=True, inline="always")
+def pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim, j_fluid):
+    """What pair (i, j) adds, evaluated once for both particles, with grad_i W = fac r_ij (eq. 9):
+    (f, cv, d_i, d_j, xw, |mu_ij|) with f = (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij [+ R f^4]) fac (eq. 10),
+    cv = fac v_ij . r_ij (eq. 13), d_i, d_j the delta-SPH diffusion of rho_i and rho_j, xw = W_ij / rho_ij
+    for a fluid j (eq. 16, else 0). prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma,
+    tensile_on, dp); norm = alpha_D of the dimension dim."""
+    alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
+        prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
+    rhoj = rho[j]
+    r, inv_r, ih, inv_d, inv_rho = reciprocals(r2, hi, h[j], rhoi, rhoj)
+    hij = 0.5 * (hi + h[j])
+    inside = 1.0 if (r2 < 4.0 * hij * hij) & (r2 >= 1e-24) else 0.0
+    q = r * ih
+    ihd = ih * ih if dim == 2 else ih * ih * ih
+    fac = inside * norm * ihd * ih * dshape(q) * inv_r
+    # approaching pairs only: with v_ij . r_ij clipped at 0, Pi_ij = 0 for receding ones
+    pi_ij, mu = viscosity(min(vdotr, 0.0), hij, alpha, csound[i], csound[j], inv_d, inv_rho)
+    pij = prho2[i] + prho2[j] + pi_ij
+    if tens_on:
+        pij += tensile(prho2[i], prho2[j], q, dp * ih)
+    d_i = 0.0
+    d_j = 0.0
+    if delta > 0.0:
+        d_i = diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, j_fluid)
+        d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, j_fluid)
+    xw = inside * inv_rho * norm * ihd * shape(q) if j_fluid else 0.0
+    return pij * fac, fac * vdotr, d_i, d_j, xw, inside * mu
