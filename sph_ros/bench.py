@@ -373,8 +373,8 @@ def markdown(r):
              f"Memory bandwidth (fused Numba triad, 24 B/element): {r['bandwidth']['triad_gb_s_1_threads']:.1f} GB/s "
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
-             "pairs/particle (listed, <2h; each pair once) | M pair interactions/s 2T | rebuilds | ns/particle-step 2T | "
-             "B/particle-step (model) | share of bandwidth | peak RSS B/particle (above imports) | 1T CPU/wall | "
+             "pairs/particle (listed, <2h; each pair once) | M pair interactions/s 2T | rebuilds | "
+             "ns/particle-step 2T | B/particle-step (model) | share of bandwidth | peak RSS B/particle (above imports) | 1T CPU/wall | "
              "M particle-steps per CPU-s 1T |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for c in r["cases"]:

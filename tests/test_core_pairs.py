@@ -57,18 +57,24 @@ def test_half_list_holds_every_pair_once(dim):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-def test_stripes_of_one_colour_never_write_the_same_particle(dim):
-    s = _flowing(dim, steps=1)
-    g, st = s.grid, s.nl.stripes
-    assert st[0] == 0 and st[-1] == s.n_fluid and np.all(np.diff(st) >= 0)
-    slab = np.floor((s.p.pos[:s.n_fluid, 0] - g.origin[0]) / g.cell).astype(int)
-    spans = [(slab[a:b].min(), slab[a:b].max()) for a, b in zip(st[:-1], st[1:]) if b > a]
-    for k in range(len(st) - 1):
-        for m in range(k + 2, len(st) - 1, 2):  # same colour: what k writes (its slabs +-1) misses what m writes
-            a, b = (st[k], st[k + 1]), (st[m], st[m + 1])
-            if a[1] > a[0] and b[1] > b[0]:
-                assert slab[b[0]:b[1]].min() - slab[a[0]:a[1]].max() >= 3
-    assert len(spans) >= 3  # wide enough for two stripes of one colour around one of the other
+def test_bins_of_one_colour_never_write_the_same_particle(dim):
+    """What runs at once (the bins of one colour) writes disjoint sets: its rows and their neighbours."""
+    s = _flowing(dim)
+    nl = s.nl
+    rows_seen = np.zeros(s.n_fluid, dtype=np.int64)
+    busy = 0
+    for colour in range(4):
+        owner = np.full(s.n_active, -1)
+        for t in range(nl.bins.shape[1] - 1):
+            rows = [np.arange(nl.seg_lo[g], nl.seg_hi[g]) for g in range(nl.bins[colour, t], nl.bins[colour, t + 1])]
+            rows = np.concatenate(rows) if rows else np.zeros(0, dtype=np.int64)
+            rows_seen[rows] += 1
+            touched = np.unique(np.concatenate([rows] + [nl.nbr[nl.ptr[i]:nl.ptr[i + 1] - 1] for i in rows]))
+            assert np.all(owner[touched] == -1)
+            owner[touched] = t
+            busy += len(rows) > 0
+    assert np.all(rows_seen == 1)  # every fluid row runs once
+    assert busy >= 4  # this tank has several bins at work, so the check above bites
 
 
 def _reference_rates(s):

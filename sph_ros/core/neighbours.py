@@ -10,11 +10,12 @@ skin since the build (the solver checks after every position update). Row i runs
 ptr[i+1] - 1 (one spare slot per row lets the fill write every candidate and advance only on a hit,
 without a branch).
 
-Stripes make the pair loops' writes to j race-free without atomics or per-thread buffers: the
-fluid rows are cut into stripes of whole x slabs of cells (cell index slowest along x), each at least
-two slabs wide. A pair never spans more than one slab, so a stripe writes only to its own slabs and
-the one on either side, and stripes of the same colour (even or odd) never write to the same
-particle: the loops run the even stripes in parallel, then the odd ones.
+Tiles make the pair loops' writes to j race-free without atomics or per-thread buffers: the cells
+are grouped into tiles of 2 x 2 cells in the two slowest axes of the cell index (x and z in 2D, x and
+y in 3D), coloured like a checkerboard (4 colours). A pair never reaches beyond the next cell, so a
+tile writes only to its own cells and the ring of cells around it, and two tiles of one colour, at
+least one tile apart in some axis, never write to the same particle. The loops run the tiles of one
+colour in parallel, then the next colour. Each tile's rows are contiguous runs (one per x slab).
 """
 import numpy as np
 from numba import njit, prange
@@ -68,7 +69,7 @@ def counting_sort(keys, start, fill, perm):
         fill[k] += 1
 
 
-NSTRIPES = 32  # stripes per build where the slabs allow: a fixed count keeps the sums' order thread-independent
+BINS = 16  # per colour: runs of tiles of about equal fluid rows, split between the threads
 
 
 @njit(cache=True, inline="always")
@@ -110,17 +111,44 @@ def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, skin,
             ptr[i + 1] = n + 1  # with the spare slot
 
 
-def stripes(start, slab, nslabs, n_fluid, count=NSTRIPES):
-    """Row bounds of up to `count` stripes of whole x slabs (>= 2 slabs each) with about equal fluid rows."""
-    edges = start[np.arange(nslabs + 1) * slab]  # first fluid row of each slab
-    bounds = [0]
-    last = 0
-    for ix in range(2, nslabs - 1):
-        if ix - last >= 2 and edges[ix] >= (len(bounds) * n_fluid) / count and nslabs - ix >= 2:
-            bounds.append(int(edges[ix]))
-            last = ix
-    bounds.append(n_fluid)
-    return np.asarray(bounds, dtype=np.int64)
+@njit(cache=True)
+def tiles(start, s0, s1, n0, n1, seg_lo, seg_hi, bins):
+    """Fill seg_lo/seg_hi with the fluid row runs of every non-empty 2 x 2 tile, colour by colour, and
+    bins[colour, t]:bins[colour, t + 1] with the runs of BINS consecutive groups of whole tiles of that
+    colour holding about equal fluid rows. Row order within a tile, and so every sum, does not depend
+    on how the bins are shared between threads."""
+    nseg = 0
+    nb = bins.shape[1] - 1
+    for colour in range(4):
+        c0, c1 = colour // 2, colour % 2
+        total = 0
+        for pass_ in range(2):  # weigh the colour, then cut it into bins
+            bins[colour, 0] = nseg
+            t = 0
+            done = 0
+            for b0 in range(c0, (n0 + 1) // 2, 2):
+                for b1 in range(c1, (n1 + 1) // 2, 2):
+                    w = 0
+                    for ix in range(2 * b0, min(2 * b0 + 2, n0)):
+                        lo = start[ix * s0 + 2 * b1 * s1]
+                        hi = start[ix * s0 + min(2 * b1 + 2, n1) * s1]
+                        if hi > lo:
+                            w += hi - lo
+                            if pass_ == 1:
+                                seg_lo[nseg] = lo
+                                seg_hi[nseg] = hi
+                                nseg += 1
+                    if pass_ == 0:
+                        total += w
+                    elif w > 0:
+                        done += w
+                        while t < nb - 1 and done * nb >= (t + 1) * total:
+                            t += 1
+                            bins[colour, t] = nseg
+            if pass_ == 1:
+                for k in range(t + 1, nb + 1):
+                    bins[colour, k] = nseg
+    return nseg
 
 
 class NeighbourList:
@@ -136,7 +164,10 @@ class NeighbourList:
         self.ptr = np.zeros(n + 1, dtype=np.int64)
         self.split = np.zeros(n, dtype=np.int64)
         self.forward = grid.offsets[grid.offsets > 0]
-        self.stripes = np.array([0, 0], dtype=np.int64)
+        size = int(grid.shape[0]) * ((int(grid.shape[1]) + 1) // 2)  # runs: one per x slab and tile row at most
+        self.seg_lo = np.zeros(size, dtype=np.int64)
+        self.seg_hi = np.zeros(size, dtype=np.int64)
+        self.bins = np.zeros((4, BINS + 1), dtype=np.int64)
         self.nbr = np.empty(0, dtype=np.int32)
         self.pos_built = None
         self.scratch = None
@@ -159,7 +190,7 @@ class NeighbourList:
         self._permute([getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys])
         n_fluid = int(self.start[g.ncells])
         n_active = int(self.start[2 * g.ncells])
-        self.stripes = stripes(self.start, int(g.strides[0]), int(g.shape[0]), n_fluid)
+        tiles(self.start, g.strides[0], g.strides[1], g.shape[0], g.shape[1], self.seg_lo, self.seg_hi, self.bins)
         return n_fluid, n_active - n_fluid
 
     def build(self, parts, n_fluid, n_active):

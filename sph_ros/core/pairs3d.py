@@ -5,8 +5,8 @@ Each pair is evaluated once, from the fluid row that lists it (core/neighbours.p
 added to both particles: momentum with Monaghan artificial viscosity (seed eqs. 10-11), continuity
 (eq. 13), XSPH (eq. 16), optional tensile correction (Monaghan 2000) and delta-SPH density diffusion
 (Molteni & Colagrossi 2009; Fourtakas et al. 2019). Boundary particles (dynamic boundary) only take
-the density rate. The rows run stripe by stripe, even stripes in parallel and then odd ones, so the
-writes to the neighbour j never race.
+the density rate. The rows run tile by tile (core/neighbours.py), the tiles of one colour in
+parallel and the four colours in turn, so the writes to the neighbour j never race.
 
 The pair bodies are branch-free: a listed pair beyond 2 h_ij (inside the skin) gets a zero kernel
 gradient and a zero weight instead of a test, so it adds nothing.
@@ -93,8 +93,8 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
 
 
 @njit(parallel=True, fastmath=True, cache=True)
-def rates(n_fluid, n_active, stripes, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph,
-          dtmin):
+def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
+          acc, drho, xsph, dtmin):
     """acc, drho and the XSPH velocity of every fluid particle, drho of every boundary particle, and the
     per-particle time-step bound dtmin. prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma,
     tensile_on, dp)."""
@@ -105,11 +105,11 @@ def rates(n_fluid, n_active, stripes, pos, vel, rho, mass, h, prho2, csound, ptr
             xsph[i, d] = 0.0
         drho[i] = 0.0
         dtmin[i] = 0.0  # the largest |mu_ij| until the last pass
-    ns = stripes.shape[0] - 1
-    for colour in range(2):
-        for s in prange((ns - colour + 1) // 2):
-            for i in range(stripes[2 * s + colour], stripes[2 * s + colour + 1]):
-                _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, dtmin)
+    for colour in range(4):
+        for t in prange(bins.shape[1] - 1):
+            for sg in range(bins[colour, t], bins[colour, t + 1]):
+                for i in range(seg_lo[sg], seg_hi[sg]):
+                    _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, dtmin)
     for i in prange(n_fluid):
         hi = h[i]
         acc[i, 2] -= g
@@ -121,25 +121,25 @@ def rates(n_fluid, n_active, stripes, pos, vel, rho, mass, h, prho2, csound, ptr
 
 
 @njit(parallel=True, fastmath=True, cache=True)
-def kernel_sums(n_fluid, n_active, stripes, pos, rho, mass, h, ptr, split, nbr, num, den):
+def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, nbr, num, den):
     """num = sum m_j W_ij, den = sum m_j/rho_j W_ij (eqs. 12, 18): over all neighbours and the particle
     itself for fluid rows, over the fluid neighbours only for boundary rows."""
     for i in prange(n_active):
         w0 = NORM_3D / (h[i] * h[i] * h[i]) * shape(0.0) if i < n_fluid else 0.0
         num[i] = mass[i] * w0
         den[i] = mass[i] / rho[i] * w0
-    ns = stripes.shape[0] - 1
-    for colour in range(2):
-        for s in prange((ns - colour + 1) // 2):
-            for i in range(stripes[2 * s + colour], stripes[2 * s + colour + 1]):
-                for k in range(ptr[i], ptr[i + 1] - 1):
-                    j = nbr[k]
-                    dx = pos[i, 0] - pos[j, 0]
-                    dy = pos[i, 1] - pos[j, 1]
-                    dz = pos[i, 2] - pos[j, 2]
-                    hij = 0.5 * (h[i] + h[j])
-                    wv = NORM_3D / (hij * hij * hij) * shape(math.sqrt(dx * dx + dy * dy + dz * dz) / hij)
-                    num[i] += mass[j] * wv
-                    den[i] += mass[j] / rho[j] * wv
-                    num[j] += mass[i] * wv
-                    den[j] += mass[i] / rho[i] * wv
+    for colour in range(4):
+        for t in prange(bins.shape[1] - 1):
+            for sg in range(bins[colour, t], bins[colour, t + 1]):
+                for i in range(seg_lo[sg], seg_hi[sg]):
+                    for k in range(ptr[i], ptr[i + 1] - 1):
+                        j = nbr[k]
+                        dx = pos[i, 0] - pos[j, 0]
+                        dy = pos[i, 1] - pos[j, 1]
+                        dz = pos[i, 2] - pos[j, 2]
+                        hij = 0.5 * (h[i] + h[j])
+                        wv = NORM_3D / (hij * hij * hij) * shape(math.sqrt(dx * dx + dy * dy + dz * dz) / hij)
+                        num[i] += mass[j] * wv
+                        den[i] += mass[j] / rho[j] * wv
+                        num[j] += mass[i] * wv
+                        den[j] += mass[i] / rho[i] * wv

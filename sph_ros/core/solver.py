@@ -129,8 +129,9 @@ class Solver:
     def _rates(self):
         s, p, nl = self.setup, self.p, self.nl
         itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.prho2, self.csound)
-        self.pairs.rates(self.n_fluid, self.n_active, nl.stripes, p.pos, p.vel, p.rho, p.mass, p.h, self.prho2,
-                         self.csound, nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph, self.dtmin)
+        self.pairs.rates(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.vel, p.rho, p.mass, p.h,
+                         self.prho2, self.csound, nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph,
+                         self.dtmin)
 
     def time_step_bound(self):
         """CFL number times the smallest force / viscous bound of the last rates (Monaghan 1992)."""
@@ -175,8 +176,8 @@ class Solver:
     def _sums(self):
         """Kernel sums of every active particle: over all neighbours for fluid rows, fluid ones for boundary."""
         p, nl = self.p, self.nl
-        self.pairs.kernel_sums(self.n_fluid, self.n_active, nl.stripes, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.split,
-                               nl.nbr, self.num, self.den)
+        self.pairs.kernel_sums(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.rho, p.mass, p.h,
+                               nl.ptr, nl.split, nl.nbr, self.num, self.den)
 
     def _relax_boundary(self):
         """Deck density relaxation (seed eq. 18, as we read it): a flagged boundary particle takes the
