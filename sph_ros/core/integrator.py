@@ -95,62 +95,84 @@ def displacement_bound(lo, hi, pos, pos_built, bounds):
     return math.sqrt(m)
 
 
-@njit(cache=True)
+GUARD_SLOTS = 6  # per row block of guard's scratch: code, index, removed, crossings, last crossing and its solid
+
+
+@njit(parallel=True, cache=True)
 def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s_normal, s_offset, s_body, s_ptr,
-          disp, crossed, by_solid):
+          disp, crossed, by_solid, scratch):
     """Check every active particle. Fluid particles outside [lo, hi] are marked removed (kind -1); a fluid
     particle inside a solid region (core/penetration.py) is marked in crossed[pid] and counted in by_solid,
-    once per particle.
+    once per particle. Runs in parallel over row blocks; scratch is (CHUNKS, GUARD_SLOTS + solids) int64.
 
     Returns (code, particle index, number removed, particles newly found past a boundary face, index and
     solid of the last of them): code NON_FINITE for a non-finite position, velocity or density,
-    DENSITY_BAND for a density outside [rho_lo, rho_hi].
+    DENSITY_BAND for a density outside [rho_lo, rho_hi], reported for the lowest such index.
     """
     dim = pos.shape[1]
-    removed = 0
-    crossings = 0
-    ci = -1
-    cs = -1
     n_solids = s_ptr.shape[0] - 1
-    for i in range(n_active):
-        r = rho[i]
-        if not math.isfinite(r):
-            return NON_FINITE, i, removed, crossings, ci, cs
-        for d in range(dim):
-            if not (math.isfinite(pos[i, d]) and math.isfinite(vel[i, d])):
-                return NON_FINITE, i, removed, crossings, ci, cs
-        if r < rho_lo or r > rho_hi:
-            return DENSITY_BAND, i, removed, crossings, ci, cs
-        if i < n_fluid:
-            out = False
+    nc = scratch.shape[0]
+    size = (n_active + nc - 1) // nc
+    for c in prange(nc):
+        out = scratch[c]
+        out[:] = 0
+        out[1] = -1
+        out[4] = -1
+        out[5] = -1
+        for i in range(c * size, min((c + 1) * size, n_active)):
+            r = rho[i]
+            bad = not math.isfinite(r)
+            for d in range(dim):
+                bad |= not (math.isfinite(pos[i, d]) and math.isfinite(vel[i, d]))
+            if bad:
+                out[0], out[1] = NON_FINITE, i
+                break
+            if r < rho_lo or r > rho_hi:
+                out[0], out[1] = DENSITY_BAND, i
+                break
+            if i >= n_fluid:
+                continue
+            outside = False
             for d in range(dim):
                 if pos[i, d] < lo[d] or pos[i, d] > hi[d]:
-                    out = True
-                    break
-            if out:
+                    outside = True
+            if outside:
                 kind[i] = -1
-                removed += 1
+                out[2] += 1
                 continue
             if crossed[pid[i]]:
                 continue
             for s in range(n_solids):
                 inside = True
                 for k in range(s_ptr[s], s_ptr[s + 1]):
-                    c = s_offset[k]
+                    e = s_offset[k]
                     if s_body[k] >= 0:
-                        c += s_normal[k, 0] * disp[s_body[k]]
+                        e += s_normal[k, 0] * disp[s_body[k]]
                     for d in range(dim):
-                        c -= s_normal[k, d] * pos[i, d]
-                    if c <= 0.0:
+                        e -= s_normal[k, d] * pos[i, d]
+                    if e <= 0.0:
                         inside = False
                         break
                 if inside:
                     crossed[pid[i]] = True
-                    by_solid[s] += 1
-                    crossings += 1
-                    ci = i
-                    cs = s
+                    out[GUARD_SLOTS + s] += 1
+                    out[3] += 1
+                    out[4], out[5] = i, s
                     break
+    removed = 0
+    crossings = 0
+    ci = -1
+    cs = -1
+    for c in range(nc):
+        out = scratch[c]
+        removed += out[2]
+        crossings += out[3]
+        if out[4] >= 0:
+            ci, cs = out[4], out[5]
+        for s in range(n_solids):
+            by_solid[s] += out[GUARD_SLOTS + s]
+        if out[0] != OK:
+            return out[0], out[1], removed, crossings, ci, cs
     return OK, -1, removed, crossings, ci, cs
 
 

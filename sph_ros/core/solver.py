@@ -100,6 +100,7 @@ class Solver:
         self.penetrations_by = np.zeros(max(len(self.setup.solids.names) if self.setup.solids else 0, 1),
                                         np.int64)  # per solid of setup.solids
         self.first_penetration = None  # (t, step, pid, solid name)
+        self.guard_scratch = np.zeros((itg.CHUNKS, itg.GUARD_SLOTS + len(self.penetrations_by)), np.int64)
         self._rebuild()
         itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
                      self.prho2, self.csound)
@@ -195,7 +196,7 @@ class Solver:
         code, i, removed, crossings, ci, cs = itg.guard(
             self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.kind, p.pid, s.domain_lo, s.domain_hi,
             s.rho_band[0] * s.rho0, s.rho_band[1] * s.rho0, sol.normal, sol.offset, sol.body, sol.ptr, self.disp,
-            self.crossed, self.penetrations_by)
+            self.crossed, self.penetrations_by, self.guard_scratch)
         self.removed += removed
         if crossings:
             if not self.penetrations:
