@@ -69,7 +69,7 @@ def counting_sort(keys, start, fill, perm):
         fill[k] += 1
 
 
-BINS = 16  # per colour: runs of tiles of about equal fluid rows, split between the threads
+BINS = 16  # per colour: runs of tiles of about equal work, split between the threads
 
 
 @njit(cache=True, inline="always")
@@ -112,10 +112,10 @@ def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, skin,
 
 
 @njit(cache=True)
-def tiles(start, s0, s1, n0, n1, seg_lo, seg_hi, bins):
+def tiles(start, ptr, s0, s1, n0, n1, seg_lo, seg_hi, bins):
     """Fill seg_lo/seg_hi with the fluid row runs of every non-empty 2 x 2 tile, colour by colour, and
     bins[colour, t]:bins[colour, t + 1] with the runs of BINS consecutive groups of whole tiles of that
-    colour holding about equal fluid rows. Row order within a tile, and so every sum, does not depend
+    colour holding about equal work (listed pairs, ptr[hi] - ptr[lo] for rows lo..hi). Row order within a tile, and so every sum, does not depend
     on how the bins are shared between threads."""
     nseg = 0
     nb = bins.shape[1] - 1
@@ -133,7 +133,7 @@ def tiles(start, s0, s1, n0, n1, seg_lo, seg_hi, bins):
                         lo = start[ix * s0 + 2 * b1 * s1]
                         hi = start[ix * s0 + min(2 * b1 + 2, n1) * s1]
                         if hi > lo:
-                            w += hi - lo
+                            w += ptr[hi] - ptr[lo]
                             if pass_ == 1:
                                 seg_lo[nseg] = lo
                                 seg_hi[nseg] = hi
@@ -190,7 +190,6 @@ class NeighbourList:
         self._permute([getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys])
         n_fluid = int(self.start[g.ncells])
         n_active = int(self.start[2 * g.ncells])
-        tiles(self.start, g.strides[0], g.strides[1], g.shape[0], g.shape[1], self.seg_lo, self.seg_hi, self.bins)
         return n_fluid, n_active - n_fluid
 
     def build(self, parts, n_fluid, n_active):
@@ -205,6 +204,8 @@ class NeighbourList:
         if size > self.nbr.shape[0]:
             self.nbr = np.empty(int(size * 1.05) + 16, dtype=np.int32)  # 5% for the list to grow into
         neighbour_pass(*args, self.ptr, self.nbr, self.split, True)
+        tiles(self.start, self.ptr, g.strides[0], g.strides[1], g.shape[0], g.shape[1], self.seg_lo, self.seg_hi,
+              self.bins)
         if self.pos_built is None:
             self.pos_built = np.empty_like(parts.pos)
         np.copyto(self.pos_built, parts.pos)
