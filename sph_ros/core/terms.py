@@ -33,7 +33,7 @@ def reciprocals(r2, hi, hj, rhoi, rhoj):
     return r, t * d * b, 2.0 * t * a * rs, t * r * b, 2.0 * t * a * hs
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)  # not inlined: an option, off by default, kept out of the hot loop's code size
 def tensile(pri, prj, q, q_dp):
     """Tensile-instability term R_ij f_ij^4, f_ij = W(r)/W(dp), R_ij = R_i + R_j with R = -0.2 P/rho^2 where
     P < 0, else 0.01 P/rho^2 (Monaghan 2000), from pri = P_i/rho_i^2 and prj = P_j/rho_j^2."""
@@ -44,7 +44,7 @@ def tensile(pri, prj, q, q_dp):
     return (ri + rj) * f2 * f2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)  # not inlined, as tensile
 def diffusion(delta, mode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, both_fluid):
     """delta-SPH density diffusion: delta h c0 sum 2 (rho_j - rho_i) (r_ji . grad W)/r^2 V_j.
 
