@@ -148,7 +148,7 @@ def _window(s, steps, threads):
 
 def _solver_bytes(s):
     arrays = [getattr(s.p, f) for f in s.p.FIELDS] + [v for v in vars(s).values() if isinstance(v, np.ndarray)]
-    arrays += [v for v in vars(s.nl).values() if isinstance(v, np.ndarray)]
+    arrays += [v for v in vars(s.nl).values() if isinstance(v, np.ndarray)] + list(s.initial.values())
     return sum(a.nbytes for a in arrays)
 
 

@@ -121,3 +121,18 @@ def test_rates_match_direct_evaluation(dim):
     assert np.abs(s.xsph[:nf] - xsph).max() < 1e-9 * np.abs(xsph).max()
     assert np.abs(s.drho[nf:na] - drho_b).max() < 1e-9 * np.abs(drho_b).max()
     assert math.isfinite(float(s.dtmin[:nf].min()))
+
+
+def test_reset_replays_the_run_exactly():
+    """reset() restores the initial particles (the solver keeps only what a run changes): the same steps
+    again give the same state, bit for bit."""
+    s = Solver(build_setup(load_scene(DAM[2])))
+    runs = []
+    for _ in range(2):
+        for _ in range(30):
+            s.step()
+        o = np.argsort(s.p.pid[:s.n_fluid])
+        runs.append((s.t, s.p.pos[:s.n_fluid][o].copy(), s.p.vel[:s.n_fluid][o].copy()))
+        s.reset()
+    assert runs[0][0] == runs[1][0]
+    assert np.array_equal(runs[0][1], runs[1][1]) and np.array_equal(runs[0][2], runs[1][2])

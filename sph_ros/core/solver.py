@@ -1,5 +1,6 @@
 """The time loop of one simulation: neighbour upkeep, rates, predictor-corrector, guards."""
 import copy
+import dataclasses
 import importlib
 import math
 from dataclasses import dataclass, field
@@ -53,23 +54,33 @@ class BlowUp(RuntimeError):
 class Solver:
     """Steps one scene. Particles are kept sorted: fluid [0, n_fluid), boundary [n_fluid, n_active)."""
 
+    RESET_FIELDS = ("pos", "vel", "rho", "kind")  # what a run changes in the particle set, besides the order
+
     def __init__(self, setup: SolverSetup):
-        self.setup = setup
-        self.dim = setup.particles.dim
+        parts = setup.particles
+        # The solver owns a copy of the particles; for reset it keeps only the fields a run changes, in
+        # pid order, and drops its reference to the setup's particles (85 B a particle less in 3D).
+        self.p = copy.deepcopy(parts)
+        order = np.argsort(parts.pid, kind="stable")
+        self.initial = {f: getattr(parts, f)[order] for f in self.RESET_FIELDS}
+        self.setup = dataclasses.replace(setup, particles=None)
+        self.dim = parts.dim
         # Only the kernels of the scene's dimension are imported (and compiled).
         self.pairs = importlib.import_module(f"sph_ros.core.pairs{self.dim}d")
-        h_max = float(setup.particles.h.max())
+        h_max = float(parts.h.max())
         self.skin = setup.skin_factor * 2.0 * h_max
         self.grid = Grid(setup.domain_lo, setup.domain_hi, 2.0 * h_max + self.skin)
         self.prm = np.array([setup.alpha, setup.xsph_eps, setup.g, setup.delta,
                              1.0 if setup.delta_mode == "fourtakas" else 0.0, setup.c0, setup.rho0, setup.b,
                              setup.gamma, 1.0 if setup.tensile else 0.0, setup.dp])
-        self.relaxing = bool(setup.particles.relax.any())
+        self.relaxing = bool(parts.relax.any())
         self.reset()
 
     def reset(self):
         """Back to the scene's initial state."""
-        self.p = copy.deepcopy(self.setup.particles)
+        self.p.permute(np.argsort(self.p.pid, kind="stable"))
+        for f, a in self.initial.items():
+            getattr(self.p, f)[...] = a
         n, dim = self.p.n, self.dim
         self.nl = NeighbourList(self.grid, self.skin, n)
         self.pos_n = np.empty((n, dim))
