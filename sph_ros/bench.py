@@ -374,8 +374,8 @@ def markdown(r):
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
              "pairs/particle (listed, <2h; each pair once) | M pair interactions/s 2T | rebuilds | "
-             "ns/particle-step 2T | B/particle-step (model) | share of bandwidth | peak RSS B/particle (above imports) | 1T CPU/wall | "
-             "M particle-steps per CPU-s 1T |",
+             "ns/particle-step 2T | B/particle-step (model) | share of bandwidth | "
+             "peak RSS B/particle (above imports) | 1T CPU/wall | M particle-steps per CPU-s 1T |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for c in r["cases"]:
         t2, t1 = c["threads_2"], c["threads_1"]

@@ -115,8 +115,8 @@ def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, skin,
 def tiles(start, ptr, s0, s1, n0, n1, seg_lo, seg_hi, bins):
     """Fill seg_lo/seg_hi with the fluid row runs of every non-empty 2 x 2 tile, colour by colour, and
     bins[colour, t]:bins[colour, t + 1] with the runs of BINS consecutive groups of whole tiles of that
-    colour holding about equal work (listed pairs, ptr[hi] - ptr[lo] for rows lo..hi). Row order within a tile, and so every sum, does not depend
-    on how the bins are shared between threads."""
+    colour holding about equal work (listed pairs, ptr[hi] - ptr[lo] for rows lo..hi). Row order within
+    a tile, and so every sum, does not depend on how the bins are shared between threads."""
     nseg = 0
     nb = bins.shape[1] - 1
     for colour in range(4):

@@ -1,4 +1,5 @@
-"""Pair terms shared by the 2D and 3D loops, as scalar functions inlined by Numba."""
+"""Pair terms shared by the 2D and 3D loops, as scalar functions inlined by Numba (the optional tensile
+and diffusion terms are called instead, to keep the compiled loop small)."""
 import math
 
 from numba import njit
