@@ -97,7 +97,7 @@ def _flowing_solver(dim, dx_c, k, out, seed=1):
     allp = ParticleSet.concat([fluid, walls])
     allp.pid = np.arange(allp.n, dtype=np.int64)
     setup = dataclasses.replace(setup, particles=allp)
-    del parts, walls, fluid, allp, pos  # only the setup's particles and the solver's copy remain
+    del parts, walls, fluid, allp, pos  # only the setup's particles remain, which the solver takes over
     return Solver(setup)
 
 

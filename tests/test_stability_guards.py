@@ -24,7 +24,8 @@ def _solver(overrides=(), place=None):
     if place is not None:
         i = int(np.nonzero(p.kind == FLUID)[0][0])
         p.pos[i] = p.pos0[i] = place
-        return Solver(setup), int(p.pid[i])
+        pid = int(p.pid[i])  # before the solver, which takes over the particles and reorders them
+        return Solver(setup), pid
     return Solver(setup), None
 
 

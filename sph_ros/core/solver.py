@@ -1,6 +1,4 @@
 """The time loop of one simulation: neighbour upkeep, rates, predictor-corrector, guards."""
-import copy
-import dataclasses
 import importlib
 import math
 from dataclasses import dataclass, field
@@ -58,12 +56,12 @@ class Solver:
 
     def __init__(self, setup: SolverSetup):
         parts = setup.particles
-        # The solver owns a copy of the particles; for reset it keeps only the fields a run changes, in
-        # pid order, and drops its reference to the setup's particles (85 B a particle less in 3D).
-        self.p = copy.deepcopy(parts)
+        # The solver takes over setup.particles: it reorders and advances them in place (build a new
+        # setup for another solver). For reset it keeps only the fields a run changes, in pid order.
+        self.setup = setup
+        self.p = parts
         order = np.argsort(parts.pid, kind="stable")
         self.initial = {f: getattr(parts, f)[order] for f in self.RESET_FIELDS}
-        self.setup = dataclasses.replace(setup, particles=None)
         self.dim = parts.dim
         # Only the kernels of the scene's dimension are imported (and compiled).
         self.pairs = importlib.import_module(f"sph_ros.core.pairs{self.dim}d")
@@ -78,7 +76,9 @@ class Solver:
 
     def reset(self):
         """Back to the scene's initial state."""
-        self.p.permute(np.argsort(self.p.pid, kind="stable"))
+        order = np.argsort(self.p.pid, kind="stable")
+        if np.any(order != np.arange(self.p.n)):
+            self.p.permute(order)
         for f, a in self.initial.items():
             getattr(self.p, f)[...] = a
         n, dim = self.p.n, self.dim
