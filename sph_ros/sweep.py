@@ -10,6 +10,11 @@ that a `--profile` from `profiles` replaces (e.g. the seed's own resolution). Ev
 OUT/<run id>/ its own run.log and summary.json next to the usual outputs; a run whose summary says
 it ran to the end (stable, or stopped as unstable) under the same scene and overrides is skipped
 when the sweep runs again. A run that fails is reported in the table with its reason; the others go on.
+
+`measure` says what the table reads from each run's measurements.csv: `structure` (its peak force
+and moment about `moment_axis`, after a `smooth`-second moving average) and, optionally, `jet`:
+{structure, gauges}, the highest free surface that the listed gauges (all leeward of the structure)
+see over the run, as a height above the structure's top (the seed's Fig. 9 jet behind the deck).
 """
 import ast
 import csv
@@ -25,7 +30,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .scene import SceneError
+from .measure import still_level
+from .scene import SceneError, load_scene
 
 TABLE = "sweep.csv"
 DONE = ("stable", "unstable")  # verdicts of a run that reached its end: not run again
@@ -106,6 +112,7 @@ def load_sweep(path, profile=None):
     bad = set(doc) - allowed
     if bad:
         raise SweepError(f"{path}: unknown field(s) {', '.join(sorted(bad))} (allowed: {', '.join(sorted(allowed))})")
+    _check_measure(path, doc.get("measure"))
     consts = dict(doc.get("params") or {})
     if profile:
         profiles = doc.get("profiles") or {}
@@ -142,6 +149,25 @@ def load_sweep(path, profile=None):
             seen.add(rid)
             runs.append({"id": rid, "scene": str(scene), "overrides": overrides, "params": params})
     return doc, runs
+
+
+def _check_measure(path, meas):
+    if meas is None:
+        return
+    if not isinstance(meas, dict):
+        raise SweepError(f"{path}: measure: expected a mapping (structure, moment_axis, smooth, jet), got {meas!r}")
+    bad = set(meas) - {"structure", "moment_axis", "smooth", "jet"}
+    if bad:
+        raise SweepError(f"{path}: measure: unknown field(s) {', '.join(sorted(bad))} "
+                         "(allowed: structure, moment_axis, smooth, jet)")
+    jet = meas.get("jet")
+    if jet is None:
+        return
+    if not isinstance(jet, dict) or not isinstance(jet.get("structure"), str):
+        raise SweepError(f"{path}: measure.jet: expected {{structure: NAME, gauges: [NAME, ...]}}, got {jet!r}")
+    g = jet.get("gauges")
+    if not isinstance(g, list) or not g or not all(isinstance(n, str) for n in g):
+        raise SweepError(f"{path}: measure.jet.gauges: expected a non-empty list of gauge names, got {g!r}")
 
 
 # --- one run (executed on a Dask worker) ---------------------------------------------------------
@@ -184,33 +210,60 @@ def is_complete(run, out_dir):
 
 
 # --- the results ---------------------------------------------------------------------------------
+def read_measurements(out_dir):
+    """A run's measurements.csv as {column: array over the samples}; an empty table has no columns."""
+    with open(Path(out_dir) / "measurements.csv") as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in (rows[0] if rows else ())}
+
+
 def peak_loads(out_dir, structure, axis, smooth):
     """Largest streamwise force F_x and largest |moment| about `axis` (x, y or z) of a structure over a
     run, each after a centred moving average over `smooth` seconds (the weakly compressible force rings
     at the acoustic period)."""
-    with open(out_dir / "measurements.csv") as f:
-        rows = list(csv.DictReader(f))
-    if not rows or f"structure.{structure}.Fx" not in rows[0]:
+    cols = read_measurements(out_dir)
+    if f"structure.{structure}.Fx" not in cols:
         raise KeyError(f"structure {structure!r} is not in {out_dir / 'measurements.csv'}")
-    t = np.array([float(r["t"]) for r in rows])
-    fx = np.array([float(r[f"structure.{structure}.Fx"]) for r in rows])
-    m = np.array([float(r[f"structure.{structure}.M{axis}"]) for r in rows])
+    t, fx, m = cols["t"], cols[f"structure.{structure}.Fx"], cols[f"structure.{structure}.M{axis}"]
     n = max(1, int(round(smooth / np.median(np.diff(t))))) if len(t) > 1 and smooth > 0 else 1
     k = np.ones(n) / n
     return float(np.max(np.convolve(fx, k, "same"))), float(np.max(np.abs(np.convolve(m, k, "same"))))
+
+
+def jet_height(out_dir, scene, structure, gauges):
+    """(height, t, x) of the highest free surface any of `gauges` reads over a run, the height measured
+    from the top of `structure` (z = eta + the gauge's still level); every gauge must lie leeward of the
+    structure (x beyond its max x). KeyError for a name the scene does not have."""
+    st = {s["name"]: s for s in scene["structures"]}
+    if structure not in st:
+        raise KeyError(f"measure.jet.structure: {structure!r} is not a structure of the scene ({', '.join(st)})")
+    known = {g["name"]: g for g in scene["measurements"]["gauges"]}
+    lee = st[structure]["max"][0]
+    for name in gauges:
+        if name not in known:
+            raise KeyError(f"measure.jet.gauges: {name!r} is not a gauge of the scene ({', '.join(known)})")
+        if known[name]["x"] <= lee:
+            raise KeyError(f"measure.jet.gauges: {name!r} at x = {known[name]['x']} is not behind {structure!r} "
+                           f"(expected x > {lee})")
+    cols = read_measurements(out_dir)
+    z = np.stack([cols[f"gauge.{n}.eta"] + still_level(scene, known[n]) for n in gauges], axis=1)
+    k, j = np.unravel_index(np.argmax(z), z.shape)
+    return float(z[k, j] - st[structure]["max"][-1]), float(cols["t"][k]), float(known[gauges[j]]["x"])
 
 
 def tabulate(doc, runs, results, out):
     """Write OUT/sweep.csv (one row a run, failures with their reason) and return the rows."""
     meas = doc.get("measure") or {}
     structure, axis, smooth = meas.get("structure"), meas.get("moment_axis", "y"), float(meas.get("smooth", 0.05))
+    jet = meas.get("jet")
     keys = list(dict.fromkeys(k for r in runs for k in r["params"]))
     rows = []
     for r in runs:
         res = results.get(r["id"], {"status": "not run", "reason": ""})
         row = {"run": r["id"], **{k: r["params"].get(k, "") for k in keys}, "status": res["status"],
                "reason": res["reason"], "peak_force_N": "", "peak_moment_Nm": "", "force_ratio": "",
-               "moment_ratio": "", "particles": "", "steps": "", "wall_time_s": "", "out": str(out / r["id"])}
+               "moment_ratio": "", **({"jet_height_m": "", "jet_t_s": "", "jet_x_m": ""} if jet else {}),
+               "particles": "", "steps": "", "wall_time_s": "", "out": str(out / r["id"])}
         summary = res.get("summary")
         if summary:
             row.update(particles=summary["particles"]["fluid"] + summary["particles"]["boundary"],
@@ -220,6 +273,12 @@ def tabulate(doc, runs, results, out):
                 row["peak_force_N"], row["peak_moment_Nm"] = peak_loads(out / r["id"], structure, axis, smooth)
             except (OSError, KeyError, ValueError) as e:
                 row["status"], row["reason"] = "failed", f"reading its measurements: {e}"
+        if jet and res["status"] == "stable":
+            try:
+                row["jet_height_m"], row["jet_t_s"], row["jet_x_m"] = jet_height(
+                    out / r["id"], load_scene(r["scene"], r["overrides"]), jet["structure"], jet["gauges"])
+            except (OSError, KeyError, ValueError) as e:
+                row["status"], row["reason"] = "failed", f"reading its jet: {e}"
         rows.append(row)
     base = doc.get("normalise_by")
     if base:
@@ -246,28 +305,32 @@ def plot(doc, runs, rows, out):
 
     keys = list(dict.fromkeys(k for r in runs for k in r["params"]))
     ratio = bool(doc.get("normalise_by"))
+    panels = [("force_ratio" if ratio else "peak_force_N", "F / F unprotected" if ratio else "peak F_x [N]"),
+              ("moment_ratio" if ratio else "peak_moment_Nm", "M / M unprotected" if ratio else "peak |M| [N m]")]
+    jet = (doc.get("measure") or {}).get("jet")
+    if jet:
+        panels.append(("jet_height_m", f"jet behind {jet['structure']}, above its top [m]"))
     files = []
     for axis in keys:
         numeric = [row for row in rows if isinstance(row[axis], (int, float)) and row["peak_force_N"] != ""]
         if len({row[axis] for row in numeric}) < 2:
             continue
         others = [k for k in keys if k != axis]
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.8))
+        fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.8))
         groups = {}
         for row in numeric:
             groups.setdefault(tuple(row[k] for k in others), []).append(row)
         for key, grp in groups.items():
             grp.sort(key=lambda r: r[axis])
             label = ", ".join(f"{k}={v}" for k, v in zip(others, key) if v != "") or doc.get("name", "")
-            x = [r[axis] for r in grp]
-            a1.plot(x, [r["force_ratio" if ratio else "peak_force_N"] for r in grp], "o-", label=label)
-            a2.plot(x, [r["moment_ratio" if ratio else "peak_moment_Nm"] for r in grp], "o-", label=label)
-        if ratio:
-            for a in (a1, a2):
+            for a, (col, _) in zip(axes, panels):
+                pts = [(r[axis], r[col]) for r in grp if r[col] != ""]
+                if pts:
+                    a.plot(*zip(*pts), "o-", label=label)
+        for a, (col, ylabel) in zip(axes, panels):
+            if ratio and col != "jet_height_m":
                 a.axhline(1.0, color="k", lw=0.8, ls="--", label="unprotected")
-        a1.set_ylabel("F / F unprotected" if ratio else "peak F_x [N]")
-        a2.set_ylabel("M / M unprotected" if ratio else "peak |M| [N m]")
-        for a in (a1, a2):
+            a.set_ylabel(ylabel)
             a.set_xlabel(axis)
             a.grid(True, alpha=0.3)
             a.legend(fontsize=7)

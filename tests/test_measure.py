@@ -96,6 +96,42 @@ def test_force_and_moment_on_a_wall_are_hydrostatic(dx):
     assert abs(force[2]) < 1e-9 and abs(force[1]) < 1e-12
 
 
+@pytest.mark.parametrize("dx", [0.05, 0.025, 0.0125])
+def test_force_per_unit_height_on_a_wall_is_hydrostatic(dx):
+    # f_x(z) = rho0 g (H - z) per metre of width below the surface, 0 above it (hydrostatics, dp/dz = -rho0 g).
+    # One bin per row of the face (the wall's own spacing), each row's pressure a one-sided kernel average:
+    # more than 2h from the bed and the surface the kernel is full and symmetric about the row, and the
+    # Shepard average is exact for the linear field (the 2e-3 of the pressure probes); where the bed or
+    # the surface cuts it, the water it averages lies within 2h and its centroid within h of the row,
+    # so the reading is off by at most rho0 g h there (the bound of the box test below).
+    sc, s, m = still_tank(dx, structures=[WALL])
+    rec = m.sample()
+    z, f = rec["structure_profiles"]["wall"]
+    h = 1.3 * dx
+    dz = np.diff(m.profile_edges[0])
+    assert dz == pytest.approx(np.full(len(z), dx))  # 0.7 m of wall in rows of dx
+    exact = RHO * G * np.maximum(H - z, 0.0)
+    assert np.all(np.abs(f[:, 0] - exact) <= RHO * G * h)
+    inner = (z > 2 * h) & (z < H - 2 * h)
+    assert inner.sum() >= 3
+    np.testing.assert_allclose(f[inner, 0], exact[inner], rtol=2e-3)
+    assert np.all(f[z > H + 2 * h, 0] == 0.0)  # no water within the kernel's reach: no load
+    force, _ = rec["structures"]["wall"]
+    np.testing.assert_allclose((f * dz[:, None]).sum(axis=0), force, rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_force_profile_bins_sum_to_the_resultant_force(dim):
+    # The bins partition the structure's wetted particles (top and side faces alike), so sum f dz = F exactly.
+    box = BOX if dim == 2 else {"name": "box", "min": [0.2, 0.1, 0.0], "max": [0.4, 0.2, 0.1]}
+    sc, s, m = still_tank(0.025, structures=[box], dim=dim)
+    rec = m.sample()
+    z, f = rec["structure_profiles"]["box"]
+    force, _ = rec["structures"]["box"]
+    assert len(z) == 4 and z[0] > 0.0 and z[-1] < 0.1  # 0.1 m in rows of 2.5 cm
+    np.testing.assert_allclose((f * np.diff(m.profile_edges[0])[:, None]).sum(axis=0), force, rtol=1e-12, atol=1e-9)
+
+
 @pytest.mark.parametrize("dx", [0.025, 0.0125])
 def test_force_on_a_submerged_box_is_the_weight_of_the_water_above_it(dx):
     # Its sides cancel and its foot, on the bed, is not wetted: F = (0, -rho0 g (H - 0.1) 0.2). The face

@@ -106,9 +106,40 @@ def test_bad_sweep_files_name_the_field(tmp_path):
 def test_the_shipped_sweeps_expand_to_valid_scenes():
     from sph_ros.scene import load_scene
 
-    for name, n in (("fig20_protection", 7), ("fig21_unprotected", 6)):
-        for profile in (None, "seed"):
+    for name, n, profiles in (("fig20_protection", 7, (None, "seed")), ("fig21_unprotected", 6, (None, "seed")),
+                              ("fig9_jet_height", 4, (None, "fine"))):
+        for profile in profiles:
             _, runs = sweep.load_sweep(f"config/sweeps/{name}.yaml", profile)
             assert len(runs) == n
             for r in runs:
                 load_scene(r["scene"], r["overrides"])  # raises SceneError if a variant is invalid
+
+
+def test_the_jet_is_the_highest_surface_behind_the_deck_above_its_top(tmp_path):
+    # jet height = max over time and the leeward gauges of (eta + still level) - the deck's top.
+    from sph_ros.scene import load_scene
+
+    _, runs = sweep.load_sweep("config/sweeps/fig9_jet_height.yaml")
+    r = runs[0]
+    scene = load_scene(r["scene"], r["overrides"])
+    top = scene["structures"][0]["max"][1]
+    still = 0.4  # 16 whole rows of 2.5 cm
+    lee = ["lee_310", "behind_deck"]
+    eta = {"lee_310": [0.0, 0.12, 0.05], "behind_deck": [0.01, 0.08, 0.15]}
+    with open(tmp_path / "measurements.csv", "w") as f:
+        f.write("t," + ",".join(f"gauge.{g}.eta" for g in lee) + "\n")
+        for k, t in enumerate((1.0, 1.5, 2.0)):
+            f.write(f"{t}," + ",".join(str(eta[g][k]) for g in lee) + "\n")
+    height, t, x = sweep.jet_height(tmp_path, scene, "deck", lee)
+    assert height == pytest.approx(0.15 + still - top) and t == 2.0 and x == 3.3
+    with pytest.raises(KeyError, match="measure.jet.gauges: 'deck_mid' at x = 2.5 is not behind 'deck'"):
+        sweep.jet_height(tmp_path, scene, "deck", ["deck_mid"])
+
+
+def test_a_bad_jet_measure_names_the_field(tmp_path):
+    p = tmp_path / "s.yaml"
+    for measure, field in (({"jet": {"structure": "deck", "gauges": []}}, "measure.jet.gauges"),
+                           ({"jet": "deck"}, "measure.jet"), ({"peak": 1}, "measure: unknown field")):
+        p.write_text(json.dumps({"measure": measure, "blocks": [{"scene": "x.yaml"}]}))
+        with pytest.raises(sweep.SweepError, match=field):
+            sweep.load_sweep(p)

@@ -102,6 +102,16 @@ def test_yeh_petroff_force_and_velocity(report):
     assert r["errors"]["velocity_rms"] < 0.3
 
 
+def test_yeh_petroff_force_profile_at_the_peak(report):
+    # The bore that hits the column is shallower than the 0.3 m reservoir it came from (Ritter's depth
+    # at the column is at most 4/9 of it): the load at the peak must sit on the column's lower part,
+    # its centroid below 0.3 m and above the bed, and the profile must be plotted.
+    out, doc = report
+    v = finest(doc, "yeh_petroff_dry_3d")["values"]
+    assert 0.0 < v["peak_centroid_z_m"] < 0.3
+    assert (out / "yeh_petroff_dry_3d_force_profile.png").stat().st_size > 0
+
+
 def test_an_unknown_case_is_refused(tmp_path, capsys):
     assert cli_main(["validate", "--quick", "--cases", "no_such_case", "--out", str(tmp_path)]) == 2
     assert "no_such_case" in capsys.readouterr().err

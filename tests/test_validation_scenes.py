@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sph_ros.core.solver import Solver
-from sph_ros.measure import Measurements
+from sph_ros.measure import Measurements, still_level
 from sph_ros.scene import load_scene
 from sph_ros.scene.geometry import build_setup
 
@@ -39,10 +39,15 @@ def test_green_water_deck_matches_the_seed_set_up():
     s = load_scene("config/seed/green_water_deck_2d.yaml")
     deck = s["structures"][0]
     assert s["tank"]["max"][0] - s["tank"]["min"][0] == pytest.approx(17.3)
-    assert s["tank"]["max"][1] == pytest.approx(1.08) and s["fluid"][0]["max"][1] == pytest.approx(0.65)
+    # The seed's 0.65 m of water is not a whole number of 3.5 cm rows: the lattice holds 19 (0.665 m),
+    # and the deck's underside must stand the seed's 5.25 cm above the water the lattice actually holds.
+    dx = s["resolution"]["dx"]
+    still = still_level(s, s["measurements"]["gauges"][0])
+    assert s["tank"]["max"][1] == pytest.approx(1.08) and abs(still - 0.65) <= dx / 2
+    assert still == pytest.approx(s["fluid"][0]["max"][1])  # whole rows: the block's top is the water's
     assert deck["max"][0] - deck["min"][0] == pytest.approx(0.61)
     assert deck["max"][1] - deck["min"][1] == pytest.approx(0.0115)
-    assert deck["min"][1] - 0.65 == pytest.approx(0.0525)
+    assert deck["min"][1] - still == pytest.approx(0.0525)
     assert deck["min"][0] - s["wavemakers"][0]["x"] == pytest.approx(8.0)
     assert deck["density_relaxation"]
     r, p = s["resolution"], s["physics"]

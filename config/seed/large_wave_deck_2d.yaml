@@ -10,8 +10,10 @@ description: >
   `sph-ros validate` measures the front speed over the deck against the dam-break value
   2 sqrt(g H0), H0 the largest water height over the deck's front edge (gauge deck_front), over
   the first half of the deck (10 % to 50 % of its length, before the thin sheet slows), as the
-  seed does (it reports 2.99 +/- 0.06 against 2.88 +/- 0.07 m/s); the gauges behind the deck see
-  the jet; vary structures[0].min[1]/max[1] for the jet height against deck elevation (Fig. 9).
+  seed does (it reports 2.99 +/- 0.06 against 2.88 +/- 0.07 m/s). The gauges from 3.1 to 3.5 m
+  (0.1-0.5 m behind the deck's leeward edge, more than 2h from it for dx < 3.8 cm, so their kernels
+  do not reach the water on the deck) see the jet behind it; `sph-ros sweep config/sweeps/fig9_jet_height.yaml`
+  varies the deck's elevation for the jet height against it (the seed's Fig. 9).
 dimensions: 2
 resolution:
   dx: 0.02
@@ -47,7 +49,11 @@ measurements:
     - {name: incident, x: 1.0}
     - {name: deck_front, x: 2.02}
     - {name: deck_mid, x: 2.5}
+    - {name: lee_310, x: 3.1}       # lee_* and behind_deck: the jet behind the deck (sweeps/fig9_jet_height.yaml)
+    - {name: lee_320, x: 3.2}
     - {name: behind_deck, x: 3.3}
+    - {name: lee_340, x: 3.4}
+    - {name: lee_350, x: 3.5}
     - {name: far, x: 4.0}
   probes:
     - {name: deck_front, point: [1.95, 0.45]}

@@ -1,6 +1,10 @@
 """Free-surface gauges (eq. 23), velocity and pressure probes (eqs. 24/26), forces and moments on
-structures, and the fluid force on each piston. Vectors are reported in 3D (a 2D scene's x-z plane
-is the y = 0 plane of REP 103)."""
+structures with their distribution over height, and the fluid force on each piston. Vectors are
+reported in 3D (a 2D scene's x-z plane is the y = 0 plane of REP 103).
+
+A record (`Measurements.sample`) holds, per structure, `structures[name] = (force, moment)` and
+`structure_profiles[name] = (z, f)`: the centres z of the height bins and the force per unit height
+f (one row per bin, columns x, y, z), whose sum times the bin height is the force."""
 import numpy as np
 
 from ..core.particles import PISTON, STRUCTURE
@@ -16,6 +20,30 @@ def to3(v, dim):
     return v if dim == 3 else np.array([v[0], 0.0, v[1]])
 
 
+def still_level(scene, g):
+    """Still-water level at gauge g, the zero of its elevation: the top of the water the lattice actually
+    fills over it at t = 0 (whole rows of dx from the block's foot, which is the block's top when its
+    height is a multiple of dx), else the floor."""
+    dx = scene["resolution"]["dx"]
+    over = [b for b in scene["fluid"] if b["min"][0] <= g["x"] <= b["max"][0]
+            and (scene["dimensions"] == 2 or b["min"][1] <= g["y"] <= b["max"][1])]
+    levels = [b["min"][-1] + dx * np.floor((b["max"][-1] - b["min"][-1]) / dx + 1e-9) for b in over]
+    return max(levels, default=tank_box(scene)[0][-1])
+
+
+def resultant(r, fb, ref):
+    """Force F = sum F_b and moment M = sum (r_b - ref) x F_b of point forces F_b at r_b."""
+    return fb.sum(axis=0), np.cross(r - ref, fb).sum(axis=0)
+
+
+def force_profile(r, fb, edges):
+    """Force per unit height f(z) = sum of F_b over the particles in each height bin / the bin's height
+    (N/m in 3D, N/m per metre of width in 2D), so that sum f dz = F; rows are bins, columns x, y, z."""
+    k = np.clip(np.searchsorted(edges, r[:, 2], side="right") - 1, 0, len(edges) - 2)
+    f = np.stack([np.bincount(k, weights=fb[:, c], minlength=len(edges) - 1) for c in range(3)], axis=1)
+    return f / np.diff(edges)[:, None]
+
+
 class Measurements:
     def __init__(self, scene, solver):
         self.scene, self.solver = scene, solver
@@ -26,20 +54,13 @@ class Measurements:
         self.pressure_probes = m["pressure_probes"]
         self.structures = scene["structures"]
         self.wavemakers = scene["wavemakers"]
-        dx, ds, h, hb, layers = spacing(scene)
+        dx, self.ds, h, hb, layers = spacing(scene)
         self.h = h
         lo, hi = tank_box(scene)
         self.floor, self.top = lo[-1], hi[-1]
-        self.still = {g["name"]: self._still_level(g) for g in self.gauges}
-
-    def _still_level(self, g):
-        """Still-water level at a gauge: the top of the water the lattice actually fills over it at t = 0
-        (whole rows of dx from the block's foot, which is the block's top when its height is a multiple
-        of dx), else the floor."""
-        dx = self.scene["resolution"]["dx"]
-        levels = [b["min"][-1] + dx * np.floor((b["max"][-1] - b["min"][-1]) / dx + 1e-9) for b in self.scene["fluid"]
-                  if b["min"][0] <= g["x"] <= b["max"][0] and (self.dim == 2 or b["min"][1] <= g["y"] <= b["max"][1])]
-        return max(levels, default=self.floor)
+        self.still = {g["name"]: still_level(scene, g) for g in self.gauges}
+        self.profile_edges = [self.profile_bins(k) for k in range(len(self.structures))]
+        self.profile_z = [0.5 * (e[1:] + e[:-1]) for e in self.profile_edges]  # bin centres
 
     def _sums(self, points, normals=None):
         s = self.solver
@@ -104,29 +125,39 @@ class Measurements:
         out = self._sums(points, normals)
         return out[:, 2] / np.maximum(out[:, 1], WET_FACE)
 
-    def body_loads(self, kind, body, ref):
-        """Force F = -sum P_b A_b n_b over the wetted-row boundary particles of a body (P_b from
-        face_pressures, A_b their tributary area), and its moment about ref, M = sum (r_b - ref) x F_b
-        (N and N m; per metre of width in 2D)."""
+    def _particle_loads(self, kind, body):
+        """Positions r_b (in 3D) and forces F_b = -P_b A_b n_b of a body's wetted-row boundary particles
+        (P_b from face_pressures, A_b their tributary area; N, per metre of width in 2D)."""
         s = self.solver
         na = s.n_active
         p = s.p
         sel = (p.kind[:na] == kind) & (p.body[:na] == body) & (p.area[:na] > 0)
-        press = self.face_pressures(p.pos[:na][sel], p.normal[:na][sel])
-        fb = -(press * p.area[:na][sel])[:, None] * p.normal[:na][sel]
+        pos, nrm = p.pos[:na][sel], p.normal[:na][sel]
+        fb = -(self.face_pressures(pos, nrm) * p.area[:na][sel])[:, None] * nrm
         if self.dim == 2:
-            fb = np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1)
-            r = np.stack([p.pos[:na][sel][:, 0], np.zeros(len(fb)), p.pos[:na][sel][:, 1]], axis=1)
-        else:
-            r = p.pos[:na][sel]
-        force = fb.sum(axis=0)
-        moment = np.cross(r - ref, fb).sum(axis=0)
-        return force, moment
+            return (np.stack([pos[:, 0], np.zeros(len(pos)), pos[:, 1]], axis=1),
+                    np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1))
+        return pos, fb
+
+    def body_loads(self, kind, body, ref):
+        """Force F = sum F_b over the wetted-row boundary particles of a body and its moment about ref
+        (N and N m; per metre of width in 2D)."""
+        return resultant(*self._particle_loads(kind, body), ref)
+
+    def profile_bins(self, k):
+        """Edges of the height bins of structure k's force profile: its height [min z, max z] cut into
+        round(height / spacing) equal bins (its own boundary spacing, so each row of a vertical face
+        sits at a bin's centre)."""
+        st = self.structures[k]
+        z0, z1 = st["min"][-1], st["max"][-1]
+        n = max(1, int(round((z1 - z0) / (st["dx"] or self.ds))))
+        return z0 + (z1 - z0) * np.arange(n + 1) / n
 
     def sample(self):
         """One record of every measurement the scene declares, at the solver's current time."""
         s = self.solver
-        rec = {"t": s.t, "gauges": {}, "probes": {}, "pressure_probes": {}, "structures": {}, "wavemakers": {}}
+        rec = {"t": s.t, "gauges": {}, "probes": {}, "pressure_probes": {}, "structures": {},
+               "structure_profiles": {}, "wavemakers": {}}
         for g in self.gauges:
             rec["gauges"][g["name"]] = (g["x"], g["y"], self.surface(g["x"], g["y"]) - self.still[g["name"]])
         vel, _ = self.probe_values(np.array([p["point"] for p in self.probes]).reshape(-1, self.dim))
@@ -137,7 +168,10 @@ class Measurements:
             rec["pressure_probes"][pr["name"]] = float(press[k])
         for k, st in enumerate(self.structures):
             ref = st["reference_point"] or list(0.5 * (np.array(st["min"]) + np.array(st["max"])))
-            rec["structures"][st["name"]] = self.body_loads(STRUCTURE, k, to3(ref, self.dim))
+            r, fb = self._particle_loads(STRUCTURE, k)
+            rec["structures"][st["name"]] = resultant(r, fb, to3(ref, self.dim))
+            edges = self.profile_edges[k]
+            rec["structure_profiles"][st["name"]] = (self.profile_z[k], force_profile(r, fb, edges))
         for k, wm in enumerate(self.wavemakers):
             force, _ = self.body_loads(PISTON, k, np.zeros(3))
             rec["wavemakers"][wm["name"]] = (float(s.disp[k]), float(s.speed[k]), float(force[0]))

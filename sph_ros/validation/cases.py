@@ -2,8 +2,9 @@
 run, and how its error against the reference is computed (the metric is stated in `metrics`).
 
 A case's `evaluate(scene, records, tracks)` returns {"errors": {metric: value}, "values": {...},
-"curves": [...]}: errors are dimensionless (relative) unless the metric's name says otherwise, the
-first metric listed is the case's headline error, and curves are what its plot shows.
+"curves": {...}}: errors are dimensionless (relative) unless the metric's name says otherwise, the
+first metric listed is the case's headline error, and curves are what its plot shows (with, under
+"more", further plots of the same form, each its own PNG).
 """
 import math
 from dataclasses import dataclass, field
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..measure import still_level
 from . import metrics as mt
 from . import references as ref
 
@@ -149,9 +151,9 @@ def _overtoppings(t, x):
 def _deck(scene, records, tracks):
     g = scene["physics"]["gravity"]
     deck = scene["structures"][0]
-    still = scene["fluid"][0]["max"][-1]
+    gauge = next(gg for gg in scene["measurements"]["gauges"] if gg["name"] == "deck_front")
     t, eta = mt.series(records, "gauges", "deck_front", 2)
-    over = eta + still - deck["max"][-1]  # water height over the deck's front edge
+    over = eta + still_level(scene, gauge) - deck["max"][-1]  # water height over the deck's front edge
     tt = np.array([a for a, _ in tracks])
     xf = np.array([b for _, b in tracks])
     length = deck["max"][0] - deck["min"][0]
@@ -196,6 +198,7 @@ def _yeh_petroff(scene, records, tracks):
     ta = t + shift
     near = (ta >= rise_ref) & (ta <= rise_ref + 0.3)
     peak = float(np.max(fs[near])) if near.any() else float("nan")
+    z, profile, at_peak = _peak_profile(records, t, fs, near)
     plateau_ref = mt.window_mean(tf, fr, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
     plateau = mt.window_mean(ta, fs, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
     arrive = mt.first_crossing(t, u, U_ARRIVAL)
@@ -207,12 +210,37 @@ def _yeh_petroff(scene, records, tracks):
     return {"errors": errors,
             "values": {"peak_force_N": peak, "peak_force_ref_N": peak_ref, "plateau_force_N": plateau,
                        "plateau_force_ref_N": plateau_ref, "force_shift_s": shift, "velocity_shift_s": ushift,
-                       "force_rise_sim_s": rise},
+                       "force_rise_sim_s": rise, **at_peak},
             "curves": {"xlabel": "t [s], reference time origin (aligned)", "ylabel": "F_x [N]  |  10 u [m/s]",
                        "lines": [("SPH F_x (0.05 s mean)", ta.tolist(), fs.tolist()),
                                  ("SPH 10 u", (t + ushift).tolist(), (10 * np.nan_to_num(u)).tolist())],
                        "refs": [("Yeh & Petroff F_x", tf.tolist(), fr.tolist()),
-                                ("Yeh & Petroff 10 u", tu.tolist(), (10 * ur).tolist())]}}
+                                ("Yeh & Petroff 10 u", tu.tolist(), (10 * ur).tolist())],
+                       "more": {"force_profile": {
+                           "xlabel": "F_x per unit height [N/m] (0.05 s mean)", "ylabel": "z [m]",
+                           "lines": [(f"SPH at the peak, t = {at_peak['peak_time_s']:.3f} s", profile, z)],
+                           "refs": []}}}}
+
+
+def _peak_profile(records, t, fs, near):
+    """F_x per unit height on the column at the peak of the smoothed force fs: every bin smoothed like fs
+    (the moving average is linear, so the bins still sum to fs), read at the sample of the peak.
+    Returns (z, f, values): the peak's time (simulation clock, gate opening at 0), the height of the
+    force's centroid, that of the largest load per unit height, and the top of the highest bin carrying
+    more than 1 % of that largest load."""
+    z = records[0]["structure_profiles"]["column"][0]
+    if not near.any():
+        nan = float("nan")
+        return z.tolist(), [nan] * len(z), {"peak_time_s": nan, "peak_centroid_z_m": nan, "peak_max_load_z_m": nan,
+                                            "peak_loaded_to_z_m": nan}
+    k = np.flatnonzero(near)[np.argmax(fs[near])]
+    bins = np.array([r["structure_profiles"]["column"][1][:, 0] for r in records])
+    f = np.array([mt.running_mean(t, bins[:, j], SMOOTH)[k] for j in range(bins.shape[1])])
+    dz = float(z[1] - z[0])
+    loaded = np.flatnonzero(f > 0.01 * f.max())
+    return z.tolist(), f.tolist(), {"peak_time_s": float(t[k]), "peak_centroid_z_m": float(np.sum(z * f) / np.sum(f)),
+                                    "peak_max_load_z_m": float(z[np.argmax(f)]),
+                                    "peak_loaded_to_z_m": float(z[loaded[-1]] + 0.5 * dz)}
 
 
 CASES = [

@@ -102,19 +102,26 @@ def plot(out_dir, cases, rows, curves):
         names.append(_save(plt, fig, out_dir, f"{case.name}_error_vs_time.png"))
         cur = curves.get(case.name)
         if cur:
-            fig, ax = plt.subplots(figsize=(6, 4))
-            for label, x, y in cur["lines"]:
-                ax.plot(x, y, "-", lw=1.2, label=f"{label} ({mine[-1]['label']})")
-            for label, x, y in cur["refs"]:
-                ax.plot(x, y, "k.--" if len(x) > 2 else "k--", lw=0.8, ms=3, label=label or None)
-            ax.set_xlabel(cur["xlabel"])
-            ax.set_ylabel(cur["ylabel"])
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-            names.append(_save(plt, fig, out_dir, f"{case.name}_against_reference.png"))
+            names.append(_curves(plt, out_dir, f"{case.name}_against_reference.png", cur, mine[-1]["label"]))
+            for suffix, more in cur.get("more", {}).items():  # a case's further plots, e.g. a force profile
+                names.append(_curves(plt, out_dir, f"{case.name}_{suffix}.png", more, mine[-1]["label"]))
         files[case.name] = names
     _overview(plt, out_dir, cases, rows)
     return files
+
+
+def _curves(plt, out_dir, name, cur, label_run):
+    """One plot of a case's curves ({"xlabel", "ylabel", "lines", "refs"}, lines labelled with the run)."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, x, y in cur["lines"]:
+        ax.plot(x, y, "-", lw=1.2, label=f"{label} ({label_run})")
+    for label, x, y in cur["refs"]:
+        ax.plot(x, y, "k.--" if len(x) > 2 else "k--", lw=0.8, ms=3, label=label or None)
+    ax.set_xlabel(cur["xlabel"])
+    ax.set_ylabel(cur["ylabel"])
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    return _save(plt, fig, out_dir, name)
 
 
 def _overview(plt, out_dir, cases, rows):

@@ -51,6 +51,8 @@ def _run(case, dx, out_dir, t_end, overrides):
     summary = sim.close("unstable" if status != "ok" else None, reason)
     if case.track:
         (Path(out_dir) / "track.csv").write_text("t,value\n" + "".join(f"{a!r},{b!r}\n" for a, b in tracks))
+    if scene["structures"]:
+        _write_profiles(Path(out_dir) / "force_profiles.csv", sim.records)
     row = {"case": case.name, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"), "overrides": overrides,
            "status": summary["verdict"], "reason": summary["reason"],
            "particles": summary["particles"]["fluid"] + summary["particles"]["boundary"],
@@ -69,3 +71,14 @@ def _run(case, dx, out_dir, t_end, overrides):
     if "evaluation_error" in ev:
         row["evaluation_error"] = ev["evaluation_error"]
     return row, ev.get("curves")
+
+
+def _write_profiles(path, records):
+    """Every structure's force per unit height at every sample (measurements.csv holds the resultants):
+    one row per sample, structure and height bin."""
+    with open(path, "w") as f:
+        f.write("t,structure,z_m,fx_per_m,fy_per_m,fz_per_m\n")
+        for r in records:
+            for name, (z, prof) in r["structure_profiles"].items():
+                f.writelines(f"{r['t']:.9g},{name},{zz:.9g},{a:.9g},{b:.9g},{c:.9g}\n"
+                             for zz, (a, b, c) in zip(z, prof))
