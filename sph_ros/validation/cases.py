@@ -141,11 +141,25 @@ def _deck_front(scene, solver):
     return float(pos[on, 0].max()) if on.any() else float("nan")
 
 
-def _overtoppings(t, x):
+def _overtoppings(x):
     """(start, end) indices of each spell of green water on the deck (the front track is NaN between)."""
     wet = np.isfinite(x)
     edges = np.diff(np.concatenate([[0], wet.astype(int), [0]]))
     return list(zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]))
+
+
+def _passages(x, x1):
+    """(start, end) indices of each advance of the front across x1: end is where it first passes x1,
+    start where its rise began (walking back while the front was lower the step before). A slug that
+    lingers on the deck, or spray thrown over it, does not merge with the wave that follows."""
+    out = []
+    for k in range(1, len(x)):
+        if np.isfinite(x[k]) and x[k] > x1 and not (np.isfinite(x[k - 1]) and x[k - 1] > x1):
+            i = k
+            while i > 0 and np.isfinite(x[i - 1]) and x[i - 1] < x[i]:
+                i -= 1
+            out.append((i, k))
+    return out
 
 
 def _deck(scene, records, tracks):
@@ -158,20 +172,17 @@ def _deck(scene, records, tracks):
     xf = np.array([b for _, b in tracks])
     length = deck["max"][0] - deck["min"][0]
     x0, x1 = deck["min"][0] + DECK_FIT[0] * length, deck["min"][0] + DECK_FIT[1] * length
-    best = (-np.inf, float("nan"))  # the overtopping with the largest H0 is the large wave's
-    for i, j in _overtoppings(tt, xf):
-        seg_t, seg_x = tt[i:j], xf[i:j]
-        past = np.nonzero(seg_x > x1)[0]
-        k = past[0] + 1 if len(past) else len(seg_x)  # the first passage only: not the sheet sliding back
-        near = (t >= seg_t[0] - 0.5) & (t <= seg_t[-1])
+    best = (-np.inf, float("nan"))  # the passage with the largest H0 is the large wave's
+    for i, k in _passages(xf, x1):
+        near = (t >= tt[i] - 0.5) & (t <= tt[k])
         h0 = float(np.nanmax(over[near])) if near.any() else float("nan")
-        if np.isfinite(h0) and h0 > best[0]:
-            best = (h0, mt.linear_speed(seg_t[:k], seg_x[:k], x0, x1))
+        if np.isfinite(h0) and h0 > best[0]:  # fitted from where this rise began, or x0 if it began before
+            best = (h0, mt.linear_speed(tt[i:k + 1], xf[i:k + 1], max(x0, xf[i]), x1))
     h0, speed = best
     dam = ref.ritter_front_speed(g, h0) if h0 > 0 else float("nan")
     return {"errors": {"front_speed_vs_2sqrt_gH0": abs(speed / dam - 1.0)},
             "values": {"front_speed_m_per_s": speed, "H0_m": h0, "dam_break_speed_m_per_s": dam,
-                       "overtoppings": len(_overtoppings(tt, xf)),
+                       "overtoppings": len(_overtoppings(xf)), "passages": len(_passages(xf, x1)),
                        "seed_front_speed_m_per_s": 2.99, "seed_dam_break_speed_m_per_s": 2.88},
             "curves": {"xlabel": "t [s]", "ylabel": "x of the green-water front [m]",
                        "lines": [("SPH front on the deck", tt.tolist(), xf.tolist())],
@@ -275,8 +286,8 @@ CASES = [
     Case("large_wave_deck_2d", "Large wave over a deck: green-water front speed",
          ROOT / "config" / "seed" / "large_wave_deck_2d.yaml",
          "dam-break front speed 2 sqrt(g H0), H0 the largest water height over the deck's front edge",
-         {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U fitted on its first passage across 10-50 % "
-                                      "of the deck, for the overtopping with the largest H0; the seed's "
+         {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U fitted while the front rises across 10-50 % "
+                                      "of the deck, on the passage with the largest H0; the seed's "
                                       "own: 2.99/2.88 - 1 = 0.038"},
          quick=[0.06, 0.05, 0.04], full=[0.04, 0.03, 0.02], t_end_quick=3.5, t_end_full=3.5,
          seed="front speed 2.99 +/- 0.06 m/s against the dam-break value 2.88 +/- 0.07 m/s",
