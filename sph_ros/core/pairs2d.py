@@ -15,7 +15,7 @@ import math
 from numba import njit, prange
 
 from .kernel import NORM_2D, shape
-from .terms import pair_factors
+from .terms import fluid_pair_factors, pair_factors
 
 
 @njit(cache=True, inline="always")
@@ -29,6 +29,8 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
     rhoi = rho[i]
     hi = h[i]
     mi = mass[i]
+    pri = prho2[i]
+    ci = csound[i]
     ax = 0.0
     az = 0.0
     dr = 0.0
@@ -41,9 +43,9 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         dz = zi - pos[j, 1]
         du = ui - vel[j, 0]
         dw = wi - vel[j, 1]
-        mj = mass[j]
-        f, cv, di, dj, xw, mu = pair_factors(i, j, dx * dx + dz * dz, du * dx + dw * dz, dz, rhoi, hi, mi, mj, rho, h,
-                                             prho2, csound, prm, NORM_2D, 2, True)
+        mj = mi  # fluid particles share m and h
+        f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dz * dz, du * dx + dw * dz, dz, rhoi, rho[j], pri,
+                                                   prho2[j], ci, csound[j], hi, mi, prm, NORM_2D, 2)
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         az -= mj * f * dz
         acc[j, 0] += mi * f * dx

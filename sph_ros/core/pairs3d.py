@@ -16,7 +16,7 @@ import math
 from numba import njit, prange
 
 from .kernel import NORM_3D, shape
-from .terms import pair_factors
+from .terms import fluid_pair_factors, pair_factors
 
 
 @njit(cache=True, inline="always")
@@ -32,6 +32,8 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
     rhoi = rho[i]
     hi = h[i]
     mi = mass[i]
+    pri = prho2[i]
+    ci = csound[i]
     ax = 0.0
     ay = 0.0
     az = 0.0
@@ -48,9 +50,9 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         du = ui - vel[j, 0]
         dv = vi - vel[j, 1]
         dw = wi - vel[j, 2]
-        mj = mass[j]
-        f, cv, di, dj, xw, mu = pair_factors(i, j, dx * dx + dy * dy + dz * dz, du * dx + dv * dy + dw * dz, dz, rhoi,
-                                             hi, mi, mj, rho, h, prho2, csound, prm, NORM_3D, 3, True)
+        mj = mi  # fluid particles share m and h
+        f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dy * dy + dz * dz, du * dx + dv * dy + dw * dz, dz, rhoi,
+                                                   rho[j], pri, prho2[j], ci, csound[j], hi, mi, prm, NORM_3D, 3)
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         ay -= mj * f * dy
         az -= mj * f * dz

@@ -58,6 +58,10 @@ class Solver:
         parts = setup.particles
         # The solver takes over setup.particles: it reorders and advances them in place (build a new
         # setup for another solver). For reset it keeps only the fields a run changes, in pid order.
+        fl = parts.kind == FLUID
+        if fl.any() and (np.ptp(parts.h[fl]) > 0.0 or np.ptp(parts.mass[fl]) > 0.0):
+            raise ValueError("fluid particles must share one smoothing length and one mass (one lattice): "
+                             "the fluid pair loop assumes it")
         self.setup = setup
         self.p = parts
         order = np.argsort(parts.pid, kind="stable")

@@ -89,3 +89,35 @@ def pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, 
         d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, j_fluid)
     xw = inside * inv_rho * norm * ihd * shape(q) if j_fluid else 0.0
     return pij * fac, fac * vdotr, d_i, d_j, xw, inside * mu
+
+
+@njit(cache=True, inline="always")
+def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim):
+    """pair_factors for two fluid particles, which share h and m (one lattice, scene/geometry.py): the
+    same terms with h_ij = h and m_j = m, from P_i/rho_i^2 = pri, P_j/rho_j^2 = prj and the sound speeds
+    ci, cj; one division for 1/r, 1/(r^2 + eta^2) and 1/rho_ij, and nothing of j loaded but its state."""
+    alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
+        prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
+    ih = 1.0 / h  # loop-invariant: hoisted by the compiler
+    r = math.sqrt(max(r2, 1e-24))
+    d = r2 + 0.01 * h * h
+    rs = rhoi + rhoj
+    t = 1.0 / (r * d * rs)
+    inv_r = t * d * rs
+    inv_d = t * r * rs
+    inv_rho = 2.0 * t * r * d
+    inside = 1.0 if (r2 < 4.0 * h * h) & (r2 >= 1e-24) else 0.0
+    q = r * ih
+    ihd = ih * ih if dim == 2 else ih * ih * ih
+    fac = inside * norm * ihd * ih * dshape(q) * inv_r
+    pi_ij, mu = viscosity(min(vdotr, 0.0), h, alpha, ci, cj, inv_d, inv_rho)
+    pij = pri + prj + pi_ij
+    if tens_on:
+        pij += tensile(pri, prj, q, dp * ih)
+    d_i = 0.0
+    d_j = 0.0
+    if delta > 0.0:
+        d_i = diffusion(delta, dmode, h, c0, rhoi, rhoj, m, r2, fac, zij, rho0, g, b, gamma, True)
+        d_j = diffusion(delta, dmode, h, c0, rhoj, rhoi, m, r2, fac, -zij, rho0, g, b, gamma, True)
+    xw = inside * inv_rho * norm * ihd * shape(q)
+    return pij * fac, fac * vdotr, d_i, d_j, xw, inside * mu
