@@ -214,6 +214,8 @@ class SolverNode(Node):
             for s, h in handlers.items():
                 signal.signal(s, h)
             executor.shutdown(timeout_sec=2.0)
+            spinner.join(timeout=10.0)  # out of rclpy before the node and the context go: a daemon thread
+            # still inside spin() at interpreter exit aborts the process ("terminate called ...")
             self._answer_pending("the node is shutting down")
         return self.exit_code
 
