@@ -15,7 +15,7 @@ import math
 from numba import njit, prange
 
 from .kernel import NORM_2D, shape
-from .terms import fluid_pair_factors, pair_factors
+from .terms import boundary_pair_factors, fluid_pair_factors
 
 
 @njit(cache=True, inline="always")
@@ -63,8 +63,9 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         dx = xi - pos[j, 0]
         dz = zi - pos[j, 1]
         mj = mass[j]
-        f, cv, di, dj, xw, mu = pair_factors(i, j, dx * dx + dz * dz, (ui - vel[j, 0]) * dx + (wi - vel[j, 1]) * dz,
-                                             dz, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, NORM_2D, 2, False)
+        vdotr = (ui - vel[j, 0]) * dx + (wi - vel[j, 1]) * dz
+        f, cv, di, dj, mu = boundary_pair_factors(i, j, dx * dx + dz * dz, vdotr, dz, rhoi, hi, mi, mj, rho, h, prho2,
+                                                  csound, prm, NORM_2D, 2)
         ax -= mj * f * dx
         az -= mj * f * dz
         dr += mj * cv + di

@@ -16,7 +16,7 @@ import math
 from numba import njit, prange
 
 from .kernel import NORM_3D, shape
-from .terms import fluid_pair_factors, pair_factors
+from .terms import boundary_pair_factors, fluid_pair_factors
 
 
 @njit(cache=True, inline="always")
@@ -76,8 +76,8 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         dz = zi - pos[j, 2]
         mj = mass[j]
         vdotr = (ui - vel[j, 0]) * dx + (vi - vel[j, 1]) * dy + (wi - vel[j, 2]) * dz
-        f, cv, di, dj, xw, mu = pair_factors(i, j, dx * dx + dy * dy + dz * dz, vdotr, dz, rhoi, hi, mi, mj, rho, h,
-                                             prho2, csound, prm, NORM_3D, 3, False)
+        f, cv, di, dj, mu = boundary_pair_factors(i, j, dx * dx + dy * dy + dz * dz, vdotr, dz, rhoi, hi, mi, mj, rho,
+                                                  h, prho2, csound, prm, NORM_3D, 3)
         ax -= mj * f * dx
         ay -= mj * f * dy
         az -= mj * f * dz

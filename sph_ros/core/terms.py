@@ -62,12 +62,13 @@ def diffusion(delta, mode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, ga
 
 
 @njit(cache=True, inline="always")
-def pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim, j_fluid):
-    """What pair (i, j) adds, evaluated once for both particles, with grad_i W = fac r_ij (eq. 9):
-    (f, cv, d_i, d_j, xw, |mu_ij|) with f = (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij [+ R f^4]) fac (eq. 10),
-    cv = fac v_ij . r_ij (eq. 13), d_i, d_j the delta-SPH diffusion of rho_i and rho_j, xw = W_ij / rho_ij
-    for a fluid j (eq. 16, else 0). prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma,
-    tensile_on, dp); norm = alpha_D of the dimension dim."""
+def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim):
+    """What the pair of fluid particle i and boundary particle j adds, evaluated once for both, with
+    grad_i W = fac r_ij (eq. 9) and h_ij the mean smoothing length: (f, cv, d_i, d_j, |mu_ij|) with
+    f = (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij [+ R f^4]) fac (eq. 10), cv = fac v_ij . r_ij (eq. 13), d_i,
+    d_j the delta-SPH diffusion of rho_i and rho_j (the Fourtakas variant only: Molteni's is between
+    fluid particles). prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma, tensile_on, dp);
+    norm = alpha_D of the dimension dim."""
     alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
         prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
     rhoj = rho[j]
@@ -85,17 +86,18 @@ def pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, 
     d_i = 0.0
     d_j = 0.0
     if delta > 0.0:
-        d_i = diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, j_fluid)
-        d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, j_fluid)
-    xw = inside * inv_rho * norm * ihd * shape(q) if j_fluid else 0.0
-    return pij * fac, fac * vdotr, d_i, d_j, xw, inside * mu
+        d_i = diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, False)
+        d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, False)
+    return pij * fac, fac * vdotr, d_i, d_j, inside * mu
 
 
 @njit(cache=True, inline="always")
 def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim):
-    """pair_factors for two fluid particles, which share h and m (one lattice, scene/geometry.py): the
-    same terms with h_ij = h and m_j = m, from P_i/rho_i^2 = pri, P_j/rho_j^2 = prj and the sound speeds
-    ci, cj; one division for 1/r, 1/(r^2 + eta^2) and 1/rho_ij, and nothing of j loaded but its state."""
+    """What the pair of fluid particles i and j adds, evaluated once for both: the terms of
+    boundary_pair_factors with h_ij = h and m_j = m (fluid particles share them: one lattice,
+    scene/geometry.py), plus xw = W_ij / rho_ij for XSPH (eq. 16); from P_i/rho_i^2 = pri,
+    P_j/rho_j^2 = prj and the sound speeds ci, cj. Returns (f, cv, d_i, d_j, xw, |mu_ij|); one division
+    for 1/r, 1/(r^2 + eta^2) and 1/rho_ij, and nothing of j loaded but its state."""
     alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
         prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
     ih = 1.0 / h  # loop-invariant: hoisted by the compiler
