@@ -62,64 +62,55 @@ def diffusion(delta, mode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, ga
 
 
 @njit(cache=True, inline="always")
-def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim):
-    """What the pair of fluid particle i and boundary particle j adds, evaluated once for both, with
-    grad_i W = fac r_ij (eq. 9) and h_ij the mean smoothing length: (f, cv, d_i, d_j, |mu_ij|) with
-    f = (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij [+ R f^4]) fac (eq. 10), cv = fac v_ij . r_ij (eq. 13), d_i,
-    d_j the delta-SPH diffusion of rho_i and rho_j (the Fourtakas variant only: Molteni's is between
-    fluid particles). prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma, tensile_on, dp);
-    norm = alpha_D of the dimension dim."""
+def _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, hij, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, mi, mj, prm, norm,
+                dim, both_fluid):
+    """The terms both kinds of pair share, from the reciprocals of the pair: (f, cv, d_i, d_j, |mu_ij|,
+    W_ij / rho_ij) with grad_i W = fac r_ij (eq. 9), f = (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij [+ R f^4]) fac
+    (eq. 10), cv = fac v_ij . r_ij (eq. 13), d_i, d_j the delta-SPH diffusion of rho_i and rho_j, from
+    pri = P_i/rho_i^2, prj = P_j/rho_j^2 and the sound speeds ci, cj. prm = (alpha, eps_xsph, g, delta,
+    delta_mode, c0, rho0, b, gamma, tensile_on, dp); norm = alpha_D of the dimension dim."""
     alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
         prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
-    rhoj = rho[j]
-    r, inv_r, ih, inv_d, inv_rho = reciprocals(r2, hi, h[j], rhoi, rhoj)
-    hij = 0.5 * (hi + h[j])
     inside = 1.0 if (r2 < 4.0 * hij * hij) & (r2 >= 1e-24) else 0.0
     q = r * ih
     ihd = ih * ih if dim == 2 else ih * ih * ih
     fac = inside * norm * ihd * ih * dshape(q) * inv_r
     # approaching pairs only: with v_ij . r_ij clipped at 0, Pi_ij = 0 for receding ones
-    pi_ij, mu = viscosity(min(vdotr, 0.0), hij, alpha, csound[i], csound[j], inv_d, inv_rho)
-    pij = prho2[i] + prho2[j] + pi_ij
-    if tens_on:
-        pij += tensile(prho2[i], prho2[j], q, dp * ih)
-    d_i = 0.0
-    d_j = 0.0
-    if delta > 0.0:
-        d_i = diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, False)
-        d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, False)
-    return pij * fac, fac * vdotr, d_i, d_j, inside * mu
-
-
-@njit(cache=True, inline="always")
-def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim):
-    """What the pair of fluid particles i and j adds, evaluated once for both: the terms of
-    boundary_pair_factors with h_ij = h and m_j = m (fluid particles share them: one lattice,
-    scene/geometry.py), plus xw = W_ij / rho_ij for XSPH (eq. 16); from P_i/rho_i^2 = pri,
-    P_j/rho_j^2 = prj and the sound speeds ci, cj. Returns (f, cv, d_i, d_j, xw, |mu_ij|); one division
-    for 1/r, 1/(r^2 + eta^2) and 1/rho_ij, and nothing of j loaded but its state."""
-    alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
-        prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
-    ih = 1.0 / h  # loop-invariant: hoisted by the compiler
-    r = math.sqrt(max(r2, 1e-24))
-    d = r2 + 0.01 * h * h
-    rs = rhoi + rhoj
-    t = 1.0 / (r * d * rs)
-    inv_r = t * d * rs
-    inv_d = t * r * rs
-    inv_rho = 2.0 * t * r * d
-    inside = 1.0 if (r2 < 4.0 * h * h) & (r2 >= 1e-24) else 0.0
-    q = r * ih
-    ihd = ih * ih if dim == 2 else ih * ih * ih
-    fac = inside * norm * ihd * ih * dshape(q) * inv_r
-    pi_ij, mu = viscosity(min(vdotr, 0.0), h, alpha, ci, cj, inv_d, inv_rho)
+    pi_ij, mu = viscosity(min(vdotr, 0.0), hij, alpha, ci, cj, inv_d, inv_rho)
     pij = pri + prj + pi_ij
     if tens_on:
         pij += tensile(pri, prj, q, dp * ih)
     d_i = 0.0
     d_j = 0.0
     if delta > 0.0:
-        d_i = diffusion(delta, dmode, h, c0, rhoi, rhoj, m, r2, fac, zij, rho0, g, b, gamma, True)
-        d_j = diffusion(delta, dmode, h, c0, rhoj, rhoi, m, r2, fac, -zij, rho0, g, b, gamma, True)
-    xw = inside * inv_rho * norm * ihd * shape(q)
-    return pij * fac, fac * vdotr, d_i, d_j, xw, inside * mu
+        d_i = diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, both_fluid)
+        d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, both_fluid)
+    return pij * fac, fac * vdotr, d_i, d_j, inside * mu, inside * inv_rho * norm * ihd * shape(q)
+
+
+@njit(cache=True, inline="always")
+def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim):
+    """What the pair of fluid particle i and boundary particle j adds, evaluated once for both, with h_ij
+    the mean smoothing length: (f, cv, d_i, d_j, |mu_ij|) of _pair_terms (delta-SPH: the Fourtakas
+    variant only; Molteni's is between fluid particles)."""
+    rhoj = rho[j]
+    r, inv_r, ih, inv_d, inv_rho = reciprocals(r2, hi, h[j], rhoi, rhoj)
+    f, cv, d_i, d_j, mu, _ = _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, 0.5 * (hi + h[j]), vdotr, zij, rhoi,
+                                         rhoj, prho2[i], prho2[j], csound[i], csound[j], mi, mj, prm, norm, dim,
+                                         False)
+    return f, cv, d_i, d_j, mu
+
+
+@njit(cache=True, inline="always")
+def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim):
+    """What the pair of fluid particles i and j adds, evaluated once for both: _pair_terms with h_ij = h
+    and m_j = m (fluid particles share them: one lattice, scene/geometry.py), including xw = W_ij / rho_ij
+    for XSPH (eq. 16). Returns (f, cv, d_i, d_j, xw, |mu_ij|); one division for 1/r, 1/(r^2 + eta^2) and
+    1/rho_ij, and nothing of j loaded but its state."""
+    r = math.sqrt(max(r2, 1e-24))
+    d = r2 + 0.01 * h * h
+    rs = rhoi + rhoj
+    t = 1.0 / (r * d * rs)
+    f, cv, d_i, d_j, mu, xw = _pair_terms(r2, r, t * d * rs, 1.0 / h, t * r * rs, 2.0 * t * r * d, h, vdotr, zij,
+                                          rhoi, rhoj, pri, prj, ci, cj, m, m, prm, norm, dim, True)
+    return f, cv, d_i, d_j, xw, mu
