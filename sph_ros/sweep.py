@@ -32,6 +32,7 @@ import yaml
 
 from .measure import still_level
 from .scene import SceneError, load_scene
+from .validation.metrics import running_mean
 
 TABLE = "sweep.csv"
 DONE = ("stable", "unstable")  # verdicts of a run that reached its end: not run again
@@ -225,9 +226,7 @@ def peak_loads(out_dir, structure, axis, smooth):
     if f"structure.{structure}.Fx" not in cols:
         raise KeyError(f"structure {structure!r} is not in {out_dir / 'measurements.csv'}")
     t, fx, m = cols["t"], cols[f"structure.{structure}.Fx"], cols[f"structure.{structure}.M{axis}"]
-    n = max(1, int(round(smooth / np.median(np.diff(t))))) if len(t) > 1 and smooth > 0 else 1
-    k = np.ones(n) / n
-    return float(np.max(np.convolve(fx, k, "same"))), float(np.max(np.abs(np.convolve(m, k, "same"))))
+    return float(np.max(running_mean(t, fx, smooth))), float(np.max(np.abs(running_mean(t, m, smooth))))
 
 
 def jet_height(out_dir, scene, structure, gauges):
