@@ -93,6 +93,15 @@ def pointcloud2(t: float, frame_id: str, fields: Mapping[str, np.ndarray]) -> by
     return _ser(msg)
 
 
+def cloud_points(msg: Any) -> np.ndarray:
+    """The points of a decoded sensor_msgs/PointCloud2 as a structured array, one field per PointField
+    (the inverse of pointcloud2)."""
+    formats = {v: k for k, v in _POINTFIELD_TYPES.items()}
+    dtype = np.dtype({"names": [f.name for f in msg.fields], "offsets": [f.offset for f in msg.fields],
+                      "formats": [formats[f.datatype] for f in msg.fields], "itemsize": msg.point_step})
+    return np.frombuffer(bytes(msg.data), dtype=dtype, count=msg.width * msg.height)
+
+
 def point_stamped(t: float, frame: str, x: float, y: float, z: float) -> bytes:
     """geometry_msgs/PointStamped."""
     p = _T["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=float(z))

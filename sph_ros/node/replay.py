@@ -96,7 +96,6 @@ def to_rerun(folder, out):
     from ..io import messages as msg
     from ..io.rerun_log import RerunLog
 
-    dtypes = {v: k for k, v in msg._POINTFIELD_TYPES.items()}
     counts = {}
     with RerunLog(path=out, app_id="sph_ros_replay") as rr:
         for m in read_messages(folder):
@@ -106,9 +105,7 @@ def to_rerun(folder, out):
                 continue
             d = msg.decode(m.type_name, m.data)
             if kind == "PointCloud2":
-                dt = np.dtype({"names": [f.name for f in d.fields], "offsets": [f.offset for f in d.fields],
-                               "formats": [dtypes[f.datatype] for f in d.fields], "itemsize": d.point_step})
-                c = np.frombuffer(bytes(d.data), dtype=dt, count=d.width * d.height)
+                c = msg.cloud_points(d)
                 pos = np.stack([c["x"], c["y"], c["z"]], axis=1)
                 speed = np.sqrt(c["vx"].astype(float) ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
                 kinds = c["kind"] if "kind" in c.dtype.names else np.zeros(len(c), np.uint8)

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..io import topics as tp
 from ..io.mcap_log import read_messages
-from ..io.messages import decode
+from ..io.messages import cloud_points, decode
 from ..measure import still_level
 from ..scene import load_scene
 from ..sweep import read_measurements
@@ -43,12 +43,7 @@ def _clouds(folder):
     for m in read_messages(Path(folder) / "log"):
         if m.topic != tp.PARTICLES:
             continue
-        msg = decode(m.type_name, m.data)
-        names = [f.name for f in msg.fields]
-        dtype = np.dtype({"names": names, "offsets": [f.offset for f in msg.fields],
-                          "formats": [np.uint8 if n == "kind" else np.float32 for n in names],
-                          "itemsize": msg.point_step})
-        pts = np.frombuffer(bytes(msg.data), dtype=dtype)
+        pts = cloud_points(decode(m.type_name, m.data))
         fluid = pts["kind"] == 0
         yield m.log_time * 1e-9, pts["x"][fluid].astype(float), pts["z"][fluid].astype(float)
 
