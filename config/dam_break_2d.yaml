@@ -2,7 +2,7 @@ name: dam_break_2d
 description: >
   2D dam break on a dry bed: a water column of width L = 0.146 m and height 2L (Koshizuka & Oka 1996;
   Martin & Moyce 1952 with n^2 = 2) collapses at t = 0 in a tank 0.8 m long. The surge front is
-  compared with ../shared/reference/{koshizuka_oka_1996,martin_moyce_1952}_front.csv.
+  compared with sph_ros/validation/data/{koshizuka_oka_1996,martin_moyce_1952}_front.csv.
 dimensions: 2
 resolution:
   dx: 0.0073            # L / 20

@@ -25,8 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .paths import config_dir
+
 ROOT = Path(__file__).resolve().parent.parent
-SCENES = {2: ROOT / "config" / "bench_dam_break_2d.yaml", 3: ROOT / "config" / "dam_break_3d.yaml"}
+SCENES = {2: config_dir() / "bench_dam_break_2d.yaml", 3: config_dir() / "dam_break_3d.yaml"}
 T_FLOW = {2: 0.25, 3: 0.15}  # s: the front has run about one column width (T = t sqrt(2 g / L) ~ 1.1)
 PEER = ROOT / "benchmarks" / "pysph_dam_break_2d.py"
 DEFAULT_PEER_PYTHON = "/tmp/pysph-venv/bin/python"
@@ -189,7 +191,7 @@ def child_startup(dim):
     from .scene import load_scene
     from .scene.geometry import build_setup
 
-    scene = ROOT / "config" / ("dam_break_2d.yaml" if dim == 2 else "dam_break_3d.yaml")
+    scene = config_dir() / ("dam_break_2d.yaml" if dim == 2 else "dam_break_3d.yaml")
     s = Solver(build_setup(load_scene(scene)))
     t1 = time.perf_counter()
     s.step()

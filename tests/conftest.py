@@ -14,7 +14,6 @@ os.environ.setdefault("XDG_DATA_HOME", str(_TMP / "data"))
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "config"
-REFERENCE = ROOT.parent / "shared" / "reference"
 
 
 @pytest.fixture

@@ -15,8 +15,9 @@ import pytest
 from sph_ros.core.solver import Solver
 from sph_ros.scene import load_scene
 from sph_ros.scene.geometry import build_setup
+from sph_ros.validation import references
 
-from conftest import CONFIG, REFERENCE
+from conftest import CONFIG
 
 L, G = 0.146, 9.81
 T_SCALE = math.sqrt(2 * G / L)  # T = t sqrt(2 g / L)
@@ -41,18 +42,15 @@ def _compare(front, T, Z):
 
 
 def test_front_against_koshizuka_oka(front):
-    ref = np.loadtxt(REFERENCE / "koshizuka_oka_1996_front.csv", delimiter=",", comments="#", skiprows=3)
-    rel = _compare(front, ref[:, 0], ref[:, 1])
+    T, Z = references.dam_break_fronts()["koshizuka_oka_1996"]
+    rel = _compare(front, T, Z)
     assert len(rel) >= 6
     assert abs(rel.mean()) < 0.15 and np.abs(rel).max() < 0.20
 
 
 @pytest.mark.parametrize("series", ["a1.125in", "a2.25in"])
 def test_front_against_martin_moyce(front, series):
-    ref = np.genfromtxt(REFERENCE / "martin_moyce_1952_front.csv", delimiter=",", comments="#", skip_header=3,
-                        dtype=None, encoding=None)
-    rows = [(T, Z) for s, T, Z in ref if s == series]
-    T, Z = np.array(rows).T
+    T, Z = references.dam_break_fronts()[f"martin_moyce_1952_{series}"]
     rel = _compare(front, T, Z)
     assert len(rel) >= 5
     assert abs(rel.mean()) < 0.15 and np.abs(rel).max() < 0.20

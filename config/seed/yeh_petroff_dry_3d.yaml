@@ -11,7 +11,7 @@ description: >
   would apply to the tank walls too). The velocity probe sits 0.146 m in front of the column face,
   2.6 cm above the bed, on the column's centre line (the LDV point of the experiment, as reported by
   Raad & Bidoae 2005); the force on the column is its boundary pressures times their tributary area.
-  Compared with ../shared/reference/yeh_petroff_{force,velocity}.csv by `sph-ros validate`.
+  Compared with the shipped sph_ros/validation/data/yeh_petroff_{force,velocity}.csv by `sph-ros validate`.
 dimensions: 3
 resolution:
   dx: 0.0225

@@ -11,11 +11,12 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.parameter import Parameter
 
-DEFAULT_SCENE = "wave_flume_deck_2d.yaml"
+from .. import paths
+
 
 #: name -> (default or Parameter.Type, description)
 PARAMETERS = {
-    "scene": ("", f"scene file (YAML); empty: the shipped {DEFAULT_SCENE}"),
+    "scene": ("", f"scene file (YAML); empty: the shipped {paths.DEFAULT_SCENE}"),
     "overrides": (Parameter.Type.STRING_ARRAY, "scene overrides key.path=value, as `sph-ros run --set`"),
     "out_dir": ("", "output folder (log/, recording.rrd, summary.json); empty: runs/<scene>_<UTC time>"),
     "t_end": (0.0, "simulated seconds to run; 0: the scene's time.t_end"),

@@ -37,27 +37,13 @@ from ..core.solver import BlowUp  # noqa: E402
 from ..io import messages as msg  # noqa: E402
 from ..io import topics as tp  # noqa: E402
 from ..scene import load_scene  # noqa: E402
+from .. import paths  # noqa: E402
 from ..simulation import Simulation  # noqa: E402
 from . import settings  # noqa: E402
 from .commands import CommandInbox  # noqa: E402
 from .ros_types import RELIABLE, message_class, qos_for  # noqa: E402
 
 SERVICE_WAIT_S = 10.0
-
-
-def default_scene():
-    """The shipped default scene: the package's share/ (colcon or pip install), else the source tree."""
-    places = []
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        places.append(Path(get_package_share_directory("sph_ros")) / "config")
-    except (ImportError, LookupError, OSError, ValueError):
-        pass
-    places += [Path(sys.prefix) / "share" / "sph_ros" / "config", Path(__file__).resolve().parents[2] / "config"]
-    for place in places:
-        if (place / settings.DEFAULT_SCENE).is_file():
-            return place / settings.DEFAULT_SCENE
-    return Path("config") / settings.DEFAULT_SCENE
 
 
 class Decimator:
@@ -94,7 +80,7 @@ class SolverNode(Node):
     def __init__(self, **node_kwargs):
         super().__init__("sph_solver", **node_kwargs)
         settings.declare(self)
-        self.cfg = settings.read(self, default_scene())
+        self.cfg = settings.read(self, paths.default_scene())
         self.scene = load_scene(self.cfg.scene, self.cfg.scene_overrides())
         if (self.cfg.out_dir / "log").exists():
             raise settings.SettingsError(f"parameter out_dir = {str(self.cfg.out_dir)!r} already holds a log; "

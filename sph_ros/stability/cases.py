@@ -3,12 +3,12 @@ the row, what it must do (stay stable, be caught by a named guard, or be refused
 the wavemaker rows, the external controller that drives the piston."""
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
+from ..paths import config_dir
 from ..scene import load_scene
 from ..scene.derived import stable_dt_limit
 
-SCENES = Path(__file__).resolve().parents[2] / "config" / "stability"
+SCENES = config_dir() / "stability"
 
 STABLE = "stable"
 REFUSED = "refused"

@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 
 from ..measure import still_level
+from ..paths import config_dir
 from . import metrics as mt
 from . import references as ref
 
-ROOT = Path(__file__).resolve().parents[2]
 SCENES = Path(__file__).resolve().parent / "scenes"
 
 
@@ -265,7 +265,7 @@ CASES = [
          quick=[0.05, 0.025, 0.0125], full=[0.05, 0.025, 0.0125], t_end_quick=0.5, t_end_full=1.0,
          evaluate=_hydrostatic),
     Case("dam_break_2d", "2D dam break on a dry bed, column L x 2L, L = 0.146 m, tank 2.2 m",
-         ROOT / "config" / "dam_break_2d.yaml",
+         config_dir() / "dam_break_2d.yaml",
          "Koshizuka & Oka (1996) and Martin & Moyce (1952) fronts; Ritter's front speed 2 sqrt(g H0)",
          {"front_rms_koshizuka_oka_1996": "RMS of Z_SPH(T) - Z_exp(T) over the experiment's points before the surge "
                                           "reaches 95 % of the tank (Z = x/L, T = t sqrt(2g/L); in units of L)",
@@ -284,7 +284,7 @@ CASES = [
          quick=[0.05, 0.04, 0.03], full=[0.03, 0.02, 0.015], t_end_quick=6.0, t_end_full=6.0,
          evaluate=_piston_wave),
     Case("large_wave_deck_2d", "Large wave over a deck: green-water front speed",
-         ROOT / "config" / "seed" / "large_wave_deck_2d.yaml",
+         config_dir() / "seed" / "large_wave_deck_2d.yaml",
          "dam-break front speed 2 sqrt(g H0), H0 the largest water height over the deck's front edge",
          {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U fitted while the front rises across 10-50 % "
                                       "of the deck, on the passage with the largest H0; the seed's "
@@ -293,7 +293,7 @@ CASES = [
          seed="front speed 2.99 +/- 0.06 m/s against the dam-break value 2.88 +/- 0.07 m/s",
          track=_deck_front, evaluate=_deck),
     Case("yeh_petroff_dry_3d", "3D dam break onto a tall column (Yeh & Petroff), dry bed",
-         ROOT / "config" / "seed" / "yeh_petroff_dry_3d.yaml",
+         config_dir() / "seed" / "yeh_petroff_dry_3d.yaml",
          "Yeh & Petroff force on the column and velocity at the probe (digitized, Raad & Bidoae 2005)",
          {"peak_force": "|F_peak / 33.1 N - 1|, F_x smoothed over 0.05 s, series aligned where F_x first "
                         "reaches 3.3 N (10 % of the reference peak)",

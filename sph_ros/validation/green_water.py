@@ -1,6 +1,6 @@
 """Seed case 1 (Cox & Ortega set-up), green water on a fixed deck in 2D: the gauges with and without
 the deck, the velocity profile at x = 8 m and the water on the deck, from two finished headless runs.
-There are no Cox & Ortega data in ../shared/reference, so this reports what the runs did, with no
+There are no Cox & Ortega data in the reference set (sph_ros/validation/data), so this reports what the runs did, with no
 error against an experiment.
 
     NUMBA_NUM_THREADS=1 sph-ros run config/seed/green_water_deck_2d.yaml --out runs/gw_deck \\
@@ -78,7 +78,7 @@ def report(deck_dir, bare_dir, out):
     gauges = scene["measurements"]["gauges"]
     deck = scene["structures"][0]
     res = {"runs": {}, "gauges": {}, "seed_numbers": "none: the seed describes this case's results in figures only "
-                                                    "(no Cox & Ortega data in ../shared/reference)"}
+                                                    "(no Cox & Ortega data in the reference set)"}
     for key, s in (("deck", s_d), ("no_deck", s_b)):
         res["runs"][key] = {k: s[k] for k in ("verdict", "reason", "steps", "sim_time_s", "wall_time_s", "compile_s",
                                               "particle_steps_per_s", "max_density_error", "threads")}

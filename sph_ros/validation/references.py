@@ -1,26 +1,34 @@
-"""The references the validation compares with: the shipped experimental series (../shared/reference)
-and the analytical answers (hydrostatics, Ritter's dam break, linear wavemaker theory)."""
+"""The references the validation compares with: the experimental series shipped as package data
+(`sph_ros/validation/data/`) and the analytical answers (hydrostatics, Ritter's dam break, linear
+wavemaker theory)."""
 import math
 import os
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-# ../shared/reference from the project root; SPH_ROS_REFERENCE_DIR points elsewhere.
-DEFAULT_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "reference"
+# Every experimental series the validation and the tests read; each ships in sph_ros/validation/data.
+FILES = ("koshizuka_oka_1996_front.csv", "martin_moyce_1952_front.csv",
+         "yeh_petroff_force.csv", "yeh_petroff_velocity.csv")
 
 
 def reference_dir():
-    d = Path(os.environ.get("SPH_ROS_REFERENCE_DIR", DEFAULT_DIR))
-    if not d.is_dir():
-        raise FileNotFoundError(f"reference data folder {d} does not exist (set SPH_ROS_REFERENCE_DIR)")
-    return d
+    """The folder of the reference CSVs: the package's own data, or SPH_ROS_REFERENCE_DIR if set."""
+    override = os.environ.get("SPH_ROS_REFERENCE_DIR")
+    if override:
+        d = Path(override)
+        if not d.is_dir():
+            raise FileNotFoundError(f"SPH_ROS_REFERENCE_DIR={override} is not a folder")
+        return d
+    return resources.files("sph_ros.validation") / "data"
 
 
 def read_csv(name):
     """Columns of a reference CSV (commented header lines skipped) as {column: array}; text columns
     stay strings."""
-    lines = [ln for ln in (reference_dir() / name).read_text().splitlines() if ln and not ln.startswith("#")]
+    lines = [ln for ln in (reference_dir() / name).read_text(encoding="utf-8").splitlines()
+             if ln and not ln.startswith("#")]
     head = lines[0].split(",")
     rows = [ln.split(",") for ln in lines[1:]]
     out = {}
