@@ -4,12 +4,15 @@ import sys
 from pathlib import Path
 
 DEFAULT_SCENE = "wave_flume_deck_2d.yaml"
-_TREE = Path(__file__).resolve().parents[1] / "config"
+_HERE = Path(__file__).resolve()
+_TREE = _HERE.parents[1] / "config"
+# <prefix>/lib/pythonX.Y/site-packages/sph_ros/paths.py -> <prefix>/share/sph_ros/config
+_PREFIX = _HERE.parents[4] / "share" / "sph_ros" / "config" if len(_HERE.parents) > 4 else None
 
 
 def config_dir():
     """The folder holding the shipped scenes (config/ with seed/, stability/, sweeps/)."""
-    places = [_TREE, Path(sys.prefix) / "share" / "sph_ros" / "config"]
+    places = [_TREE] + ([_PREFIX] if _PREFIX else []) + [Path(sys.prefix) / "share" / "sph_ros" / "config"]
     try:
         from ament_index_python.packages import get_package_share_directory
         places.append(Path(get_package_share_directory("sph_ros")) / "config")
