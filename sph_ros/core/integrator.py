@@ -1,5 +1,6 @@
-"""Per-particle updates: equation of state pass, predictor-corrector advance, imposed boundary motion,
-and the guards run after every step. Dimension-generic; O(N), parallel, no allocation."""
+"""Per-particle updates: equation of state pass, the position updates of the three integrators
+(core/stepping.py), imposed boundary motion, and the guards run after every step. Dimension-generic;
+O(N), parallel, no allocation."""
 import math
 
 import numpy as np
@@ -60,6 +61,103 @@ def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, ve
         for i in range(lo, hi):
             if save:
                 rho_n[i] = rho[i]
+            rho[i] = rho_n[i] + dt * drho[i]
+        bounds[c] = d2max
+
+
+@njit(parallel=True, cache=True)
+def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, xsph, acc, drho, pos_built, bounds):
+    """Verlet step of Monaghan (1994), as in DualSPHysics, from the rates at t^n:
+    x^{n+1} = x^n + dt V^n + dt^2/2 a^n, v^{n+1} = v^{n-1} + 2 dt a^n, rho^{n+1} = rho^{n-1} + 2 dt D^n;
+    with euler=True (every N-th step, which decouples the odd and even steps) v^{n+1} = v^n + dt a^n and
+    rho^{n+1} = rho^n + dt D^n. vel_m1, rho_m1 hold the state at t^{n-1} and are given the one at t^n.
+    bounds as in advance."""
+    dim = pos.shape[1]
+    nc = bounds.shape[0]
+    size = (n_active + nc - 1) // nc
+    two = 1.0 if euler else 2.0
+    for c in prange(nc):
+        lo = c * size
+        hi = min(lo + size, n_active)
+        d2max = 0.0
+        for i in range(lo, min(hi, n_fluid)):
+            d2 = 0.0
+            for d in range(dim):
+                v = vel[i, d]
+                base = v if euler else vel_m1[i, d]
+                vel_m1[i, d] = v
+                vel[i, d] = base + two * dt * acc[i, d]
+                x = pos[i, d] + dt * xsph[i, d] + 0.5 * dt * dt * acc[i, d]
+                pos[i, d] = x
+                e = x - pos_built[i, d]
+                d2 += e * e
+            d2max = max(d2max, d2)
+        for i in range(lo, hi):
+            r = rho[i]
+            base = r if euler else rho_m1[i]
+            rho_m1[i] = r
+            rho[i] = base + two * dt * drho[i]
+        bounds[c] = d2max
+
+
+@njit(parallel=True, cache=True)
+def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, acc, drho, pos_built, bounds):
+    """First half of the position-Verlet step (drift): saves v^n, rho^n into vel_n, rho_n; then
+    x^{n+1/2} = x^n + dt/2 (v^n + XSPH correction), and the state the mid-step rates are evaluated
+    with: v* = v^n + dt/2 a, rho^{n+1/2} = rho^n + dt/2 D from the last rates (an O(dt^2) estimate,
+    which keeps the step second order). bounds as in advance."""
+    dim = pos.shape[1]
+    nc = bounds.shape[0]
+    size = (n_active + nc - 1) // nc
+    half = 0.5 * dt
+    for c in prange(nc):
+        lo = c * size
+        hi = min(lo + size, n_active)
+        d2max = 0.0
+        for i in range(lo, min(hi, n_fluid)):
+            d2 = 0.0
+            for d in range(dim):
+                v = vel[i, d]
+                vel_n[i, d] = v
+                x = pos[i, d] + half * (v + corr[i, d])
+                pos[i, d] = x
+                vel[i, d] = v + half * acc[i, d]
+                e = x - pos_built[i, d]
+                d2 += e * e
+            d2max = max(d2max, d2)
+        for i in range(lo, hi):
+            rho_n[i] = rho[i]
+            rho[i] = rho[i] + half * drho[i]
+        bounds[c] = d2max
+
+
+@njit(parallel=True, cache=True)
+def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, xsph, acc, drho, pos_built,
+                          bounds):
+    """Second half of the position-Verlet step, from the rates at t^{n+1/2}: v^{n+1} = v^n + dt a,
+    rho^{n+1} = rho^n + dt D, x^{n+1} = x^{n+1/2} + dt/2 (v^{n+1} + XSPH correction); corr keeps the
+    correction (XSPH velocity minus the velocity it was evaluated with) for the next drift."""
+    dim = pos.shape[1]
+    nc = bounds.shape[0]
+    size = (n_active + nc - 1) // nc
+    half = 0.5 * dt
+    for c in prange(nc):
+        lo = c * size
+        hi = min(lo + size, n_active)
+        d2max = 0.0
+        for i in range(lo, min(hi, n_fluid)):
+            d2 = 0.0
+            for d in range(dim):
+                k = xsph[i, d] - vel[i, d]
+                corr[i, d] = k
+                v = vel_n[i, d] + dt * acc[i, d]
+                vel[i, d] = v
+                x = pos[i, d] + half * (v + k)
+                pos[i, d] = x
+                e = x - pos_built[i, d]
+                d2 += e * e
+            d2max = max(d2max, d2)
+        for i in range(lo, hi):
             rho[i] = rho_n[i] + dt * drho[i]
         bounds[c] = d2max
 

@@ -1,51 +1,105 @@
-"""Cubic spline kernel (Monaghan & Lattanzio 1985), support 2h, as in SPHysics (seed eq. 9).
+"""Smoothing kernels: the cubic spline of SPHysics (Monaghan & Lattanzio 1985, seed eq. 9) and the
+Wendland C2 kernel (Wendland 1995), both W = alpha_D h^-d f(q), q = r/h.
 
-Scalar functions, compiled with Numba and inlined into the pair loops.
+Each kernel owns its support radius, `support` in units of h: every cut-off, cell size and skin in the
+program is `kernel.support * h`. The shape functions are scalar, branch-free, compiled with Numba
+and inlined into the pair loops, which are compiled per kernel (core/pairs2d.py): the kernel id is a
+constant there, so shape_of's test on it folds away.
 """
 import math
+from dataclasses import dataclass
 
 from numba import njit
 
-# alpha_D of eq. 9 without the h^-d factor, for d = 1, 2, 3.
-NORM_1D = 2.0 / 3.0
-NORM_2D = 10.0 / (7.0 * math.pi)
-NORM_3D = 1.0 / math.pi
-
 
 @njit(cache=True, inline="always")
-def shape(q):
-    """Dimensionless kernel shape f(q), W = alpha_D h^-d f(q) (eq. 9), written branch-free:
-    f = (2 - q)_+^3 / 4 - (1 - q)_+^3, which is 1 - 3/2 q^2 + 3/4 q^3 on [0, 1) and (2 - q)^3 / 4 on [1, 2)."""
+def cubic_shape(q):
+    """Cubic spline f(q) (eq. 9), branch-free: f = (2 - q)_+^3 / 4 - (1 - q)_+^3, i.e.
+    1 - 3/2 q^2 + 3/4 q^3 on [0, 1) and (2 - q)^3 / 4 on [1, 2)."""
     a = max(2.0 - q, 0.0)
     b = max(1.0 - q, 0.0)
     return 0.25 * a * a * a - b * b * b
 
 
 @njit(cache=True, inline="always")
-def dshape(q):
-    """df/dq of the kernel shape (derivative of eq. 9): -3/4 (2 - q)_+^2 + 3 (1 - q)_+^2, branch-free."""
+def cubic_dshape(q):
+    """df/dq of the cubic spline (derivative of eq. 9): -3/4 (2 - q)_+^2 + 3 (1 - q)_+^2."""
     a = max(2.0 - q, 0.0)
     b = max(1.0 - q, 0.0)
     return 3.0 * b * b - 0.75 * a * a
 
 
-@njit(cache=True)
-def w(r, h, dim):
-    """Kernel value W(r, h) in 1, 2 or 3 dimensions (eq. 9)."""
-    q = r / h
-    if dim == 1:
-        return NORM_1D / h * shape(q)
-    if dim == 2:
-        return NORM_2D / (h * h) * shape(q)
-    return NORM_3D / (h * h * h) * shape(q)
+@njit(cache=True, inline="always")
+def wendland_shape(q):
+    """Wendland C2 f(q) = (1 - q/2)_+^4 (2 q + 1) on [0, 2] (Wendland 1995; the form of DualSPHysics)."""
+    a = max(1.0 - 0.5 * q, 0.0)
+    a2 = a * a
+    return a2 * a2 * (2.0 * q + 1.0)
 
 
-@njit(cache=True)
-def dw_dr(r, h, dim):
-    """Radial derivative dW/dr (eq. 9); grad W = dW/dr * r_vec / r."""
-    q = r / h
-    if dim == 1:
-        return NORM_1D / (h * h) * dshape(q)
-    if dim == 2:
-        return NORM_2D / (h * h * h) * dshape(q)
-    return NORM_3D / (h * h * h * h) * dshape(q)
+@njit(cache=True, inline="always")
+def wendland_dshape(q):
+    """df/dq of the Wendland C2 kernel: -5 q (1 - q/2)_+^3."""
+    a = max(1.0 - 0.5 * q, 0.0)
+    return -5.0 * q * a * a * a
+
+
+CUBIC, WENDLAND = 0, 1  # kernel ids: compile-time constants of the pair loops
+
+
+@njit(cache=True, inline="always")
+def shape_of(kid, q):
+    """f(q) of kernel kid; kid is a compile-time constant where this is inlined, so the test folds away."""
+    if kid == WENDLAND:
+        return wendland_shape(q)
+    return cubic_shape(q)
+
+
+@njit(cache=True, inline="always")
+def dshape_of(kid, q):
+    """df/dq of kernel kid (see shape_of)."""
+    if kid == WENDLAND:
+        return wendland_dshape(q)
+    return cubic_dshape(q)
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """A kernel: its name, support radius (units of h), alpha_D per dimension (without h^-d), and its
+    compiled shape f(q) and derivative df/dq."""
+
+    name: str
+    kid: int  # CUBIC or WENDLAND
+    support: float
+    norms: tuple  # alpha_D for d = 1, 2, 3
+    shape: object
+    dshape: object
+
+    def norm(self, dim):
+        return self.norms[dim - 1]
+
+    def w(self, r, h, dim):
+        """W(r, h) in dim dimensions (Python scalar; for set-up, tests and measurements off the hot path)."""
+        return self.norm(dim) / h ** dim * self.shape(r / h)
+
+    def dw_dr(self, r, h, dim):
+        """Radial derivative dW/dr; grad W = dW/dr r_vec / r."""
+        return self.norm(dim) / h ** (dim + 1) * self.dshape(r / h)
+
+
+CUBIC_SPLINE = Kernel("cubic_spline", CUBIC, 2.0, (2.0 / 3.0, 10.0 / (7.0 * math.pi), 1.0 / math.pi),
+                      cubic_shape, cubic_dshape)
+WENDLAND_C2 = Kernel("wendland_c2", WENDLAND, 2.0, (0.75, 7.0 / (4.0 * math.pi), 21.0 / (16.0 * math.pi)),
+                     wendland_shape, wendland_dshape)
+KERNELS = {k.name: k for k in (CUBIC_SPLINE, WENDLAND_C2)}
+
+# The cubic spline's alpha_D (eq. 9), for code written for the seed's kernel.
+NORM_2D = CUBIC_SPLINE.norms[1]
+NORM_3D = CUBIC_SPLINE.norms[2]
+
+
+def by_name(name):
+    try:
+        return KERNELS[name]
+    except KeyError:
+        raise ValueError(f"unknown kernel {name!r}; one of {', '.join(KERNELS)}") from None

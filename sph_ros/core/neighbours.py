@@ -2,7 +2,7 @@
 
 Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that
 each block is contiguous and neighbours sit close in memory. The neighbour list (CSR, int32) holds
-every pair closer than 2 h_ij + skin once: fluid row i lists its fluid neighbours j > i (its own cell
+every pair closer than the kernel's support (support x h_ij) + skin once: fluid row i lists its fluid neighbours j > i (its own cell
 after i, then the forward half of the cell stencil), up to split[i], then all its boundary neighbours;
 boundary rows list nothing (every pair involving water is held by its fluid row). The pair loops add
 each pair's contribution to both particles. The list stays valid while no particle has moved half the
@@ -73,9 +73,9 @@ BINS = 16  # per colour: runs of tiles of about equal work, split between the th
 
 
 @njit(cache=True, inline="always")
-def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
+def _scan(i, pos, h, lo, hi, half_support, skin, nbr, base, fill):
     three = pos.shape[1] == 3
-    xi, yi, zi, hi_s = pos[i, 0], pos[i, 1], pos[i, -1], h[i] + skin
+    xi, yi, zi, hi_s = pos[i, 0], pos[i, 1], pos[i, -1], half_support * h[i] + skin
     n = 0
     for j in range(lo, hi):
         ex = xi - pos[j, 0]
@@ -84,7 +84,7 @@ def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
         if three:
             ez = zi - pos[j, 2]
             r2 += ez * ez
-        rc = hi_s + h[j]  # 2 h_ij + skin with h_ij the mean smoothing length
+        rc = hi_s + half_support * h[j]  # support h_ij + skin, h_ij the mean smoothing length
         if fill:
             nbr[base + n] = j
         n += (r2 < rc * rc) & (j != i)
@@ -92,21 +92,21 @@ def _scan(i, pos, h, lo, hi, skin, nbr, base, fill):
 
 
 @njit(parallel=True, cache=True)
-def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, skin, ptr, nbr, split, fill):
+def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, half_support, skin, ptr, nbr, split, fill):
     """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every fluid
     row: fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones."""
     for i in prange(n_fluid):
         c = keys[i]
         base = ptr[i]
-        n = _scan(i, pos, h, i + 1, start[c + 1], skin, nbr, base, fill)
+        n = _scan(i, pos, h, i + 1, start[c + 1], half_support, skin, nbr, base, fill)
         for o in forward:
             cc = c + o
-            n += _scan(i, pos, h, start[cc], start[cc + 1], skin, nbr, base + n, fill)
+            n += _scan(i, pos, h, start[cc], start[cc + 1], half_support, skin, nbr, base + n, fill)
         if fill:
             split[i] = base + n
         for o in offsets:
             b = ncells + c + o
-            n += _scan(i, pos, h, start[b], start[b + 1], skin, nbr, base + n, fill)
+            n += _scan(i, pos, h, start[b], start[b + 1], half_support, skin, nbr, base + n, fill)
         if not fill:
             ptr[i + 1] = n + 1  # with the spare slot
 
@@ -154,8 +154,9 @@ def tiles(start, ptr, s0, s1, n0, n1, seg_lo, seg_hi, bins):
 class NeighbourList:
     """Keeps particles sorted by cell and their neighbour list fresh (rebuilt only when needed)."""
 
-    def __init__(self, grid, skin, n):
+    def __init__(self, grid, support, skin, n):
         self.grid = grid
+        self.support = float(support)  # the kernel's support radius in units of h
         self.skin = float(skin)
         self.keys = np.empty(n, dtype=np.int64)
         self.start = np.empty(2 * grid.ncells + 2, dtype=np.int64)
@@ -195,7 +196,8 @@ class NeighbourList:
     def build(self, parts, n_fluid, n_active):
         """Sorted particles in; CSR half neighbour list (ptr, split, nbr) out. Returns the number of pairs listed."""
         g = self.grid
-        args = (n_fluid, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.forward, self.skin)
+        args = (n_fluid, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.forward,
+                0.5 * self.support, self.skin)
         neighbour_pass(*args, self.ptr, self.nbr, self.split, False)
         self.ptr[0] = 0
         np.cumsum(self.ptr[1:n_fluid + 1], out=self.ptr[1:n_fluid + 1])

@@ -8,19 +8,25 @@ added to both particles: momentum with Monaghan artificial viscosity (seed eqs. 
 the density rate. The rows run tile by tile (core/neighbours.py), the tiles of one colour in
 parallel and the four colours in turn, so the writes to the neighbour j never race.
 
-The pair bodies are branch-free: a listed pair beyond 2 h_ij (inside the skin) gets a zero kernel
-gradient and a zero weight instead of a test, so it adds nothing.
+The pair loops are compiled per Scheme (`build`): the kernel, the delta-SPH variant and the tensile
+switch are constants of the compiled code. The pair bodies are branch-free: a listed pair beyond the
+kernel's support (inside the skin) gets a zero kernel gradient and a zero weight instead of a test,
+so it adds nothing.
 """
 import math
+from types import SimpleNamespace
 
 from numba import njit, prange
 
-from .kernel import NORM_3D, shape
-from .terms import boundary_pair_factors, fluid_pair_factors
+from .kernel import by_name, shape_of
+from .terms import boundary_pair_factors, constants, fluid_pair_factors
+
+_CACHE = {}
 
 
 @njit(cache=True, inline="always")
-def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax):
+def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid,
+         diff, tens, support2):
     """Add every pair of fluid row i to i and to its neighbours: acc and xsph get the sums of eqs. 10 and
     16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle."""
     xi = pos[i, 0]
@@ -52,7 +58,8 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         dw = wi - vel[j, 2]
         mj = mi  # fluid particles share m and h
         f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dy * dy + dz * dz, du * dx + dv * dy + dw * dz, dz, rhoi,
-                                                   rho[j], pri, prho2[j], ci, csound[j], hi, mi, prm, NORM_3D, 3)
+                                                   rho[j], pri, prho2[j], ci, csound[j], hi, mi, prm, norm, 3,
+                                                   kid, diff, tens, support2)
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         ay -= mj * f * dy
         az -= mj * f * dz
@@ -77,7 +84,7 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         mj = mass[j]
         vdotr = (ui - vel[j, 0]) * dx + (vi - vel[j, 1]) * dy + (wi - vel[j, 2]) * dz
         f, cv, di, dj, mu = boundary_pair_factors(i, j, dx * dx + dy * dy + dz * dz, vdotr, dz, rhoi, hi, mi, mj, rho,
-                                                  h, prho2, csound, prm, NORM_3D, 3)
+                                                  h, prho2, csound, prm, norm, 3, kid, diff, tens, support2)
         ax -= mj * f * dx
         ay -= mj * f * dy
         az -= mj * f * dz
@@ -94,54 +101,69 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
     mumax[i] = max(mumax[i], mu_i)
 
 
-@njit(parallel=True, fastmath=True, cache=True)
-def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
-          acc, drho, xsph, dtmin):
-    """acc, drho and the XSPH velocity of every fluid particle, drho of every boundary particle, and the
-    per-particle time-step bound dtmin. prm = (alpha, eps_xsph, g, delta, delta_mode, c0, rho0, b, gamma,
-    tensile_on, dp)."""
-    eps, g = prm[1], prm[2]
-    for i in prange(n_active):
-        for d in range(3):
-            acc[i, d] = 0.0
-            xsph[i, d] = 0.0
-        drho[i] = 0.0
-        dtmin[i] = 0.0  # the largest |mu_ij| until the last pass
-    for colour in range(4):
-        for t in prange(bins.shape[1] - 1):
-            for sg in range(bins[colour, t], bins[colour, t + 1]):
-                for i in range(seg_lo[sg], seg_hi[sg]):
-                    _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, dtmin)
-    for i in prange(n_fluid):
-        hi = h[i]
-        acc[i, 2] -= g
-        for d in range(3):
-            xsph[i, d] = vel[i, d] + eps * xsph[i, d]
-        amag = math.sqrt(acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1] + acc[i, 2] * acc[i, 2])
-        dtf = math.sqrt(hi / amag) if amag > 0.0 else 1e30
-        dtmin[i] = min(dtf, hi / (csound[i] + dtmin[i]))  # force and CFL-viscous criteria (Monaghan 1992)
+def build(scheme):
+    """The 3D pair loops of one Scheme (core/scheme.py), compiled once per Scheme (and cached on disk):
+    a namespace with rates and kernel_sums. The closures capture only the Scheme's constants (numbers),
+    so Numba's cache key is the same in every process."""
+    if scheme in _CACHE:
+        return _CACHE[scheme]
+    kern = by_name(scheme.kernel)
+    kid, diff, tens = constants(scheme)
+    norm = kern.norm(3)
+    support2 = kern.support * kern.support
+
+    @njit(parallel=True, fastmath=True, cache=True)
+    def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
+              acc, drho, xsph, dtmin):
+        """acc, drho and the XSPH velocity of every fluid particle, drho of every boundary particle, and the
+        per-particle time-step bound dtmin; prm is a Params record (core/scheme.py)."""
+        eps, g = prm.eps_xsph, prm.g
+        for i in prange(n_active):
+            for d in range(3):
+                acc[i, d] = 0.0
+                xsph[i, d] = 0.0
+            drho[i] = 0.0
+            dtmin[i] = 0.0  # the largest |mu_ij| until the last pass
+        for colour in range(4):
+            for t in prange(bins.shape[1] - 1):
+                for sg in range(bins[colour, t], bins[colour, t + 1]):
+                    for i in range(seg_lo[sg], seg_hi[sg]):
+                        _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph,
+                                 dtmin, norm, kid, diff, tens, support2)
+        for i in prange(n_fluid):
+            hi = h[i]
+            acc[i, 2] -= g
+            for d in range(3):
+                xsph[i, d] = vel[i, d] + eps * xsph[i, d]
+            amag = math.sqrt(acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1] + acc[i, 2] * acc[i, 2])
+            dtf = math.sqrt(hi / amag) if amag > 0.0 else 1e30
+            dtmin[i] = min(dtf, hi / (csound[i] + dtmin[i]))  # force and CFL-viscous criteria (Monaghan 1992)
 
 
-@njit(parallel=True, fastmath=True, cache=True)
-def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, nbr, num, den):
-    """num = sum m_j W_ij, den = sum m_j/rho_j W_ij (eqs. 12, 18): over all neighbours and the particle
-    itself for fluid rows, over the fluid neighbours only for boundary rows."""
-    for i in prange(n_active):
-        w0 = NORM_3D / (h[i] * h[i] * h[i]) * shape(0.0) if i < n_fluid else 0.0
-        num[i] = mass[i] * w0
-        den[i] = mass[i] / rho[i] * w0
-    for colour in range(4):
-        for t in prange(bins.shape[1] - 1):
-            for sg in range(bins[colour, t], bins[colour, t + 1]):
-                for i in range(seg_lo[sg], seg_hi[sg]):
-                    for k in range(ptr[i], ptr[i + 1] - 1):
-                        j = nbr[k]
-                        dx = pos[i, 0] - pos[j, 0]
-                        dy = pos[i, 1] - pos[j, 1]
-                        dz = pos[i, 2] - pos[j, 2]
-                        hij = 0.5 * (h[i] + h[j])
-                        wv = NORM_3D / (hij * hij * hij) * shape(math.sqrt(dx * dx + dy * dy + dz * dz) / hij)
-                        num[i] += mass[j] * wv
-                        den[i] += mass[j] / rho[j] * wv
-                        num[j] += mass[i] * wv
-                        den[j] += mass[i] / rho[i] * wv
+    @njit(parallel=True, fastmath=True, cache=True)
+    def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, nbr, num, den):
+        """num = sum m_j W_ij, den = sum m_j/rho_j W_ij (eqs. 12, 18): over all neighbours and the particle
+        itself for fluid rows, over the fluid neighbours only for boundary rows."""
+        for i in prange(n_active):
+            w0 = norm / (h[i] * h[i] * h[i]) * shape_of(kid, 0.0) if i < n_fluid else 0.0
+            num[i] = mass[i] * w0
+            den[i] = mass[i] / rho[i] * w0
+        for colour in range(4):
+            for t in prange(bins.shape[1] - 1):
+                for sg in range(bins[colour, t], bins[colour, t + 1]):
+                    for i in range(seg_lo[sg], seg_hi[sg]):
+                        for k in range(ptr[i], ptr[i + 1] - 1):
+                            j = nbr[k]
+                            dx = pos[i, 0] - pos[j, 0]
+                            dy = pos[i, 1] - pos[j, 1]
+                            dz = pos[i, 2] - pos[j, 2]
+                            hij = 0.5 * (h[i] + h[j])
+                            wv = norm / (hij * hij * hij) * shape_of(kid, math.sqrt(dx * dx + dy * dy + dz * dz) / hij)
+                            num[i] += mass[j] * wv
+                            den[i] += mass[j] / rho[j] * wv
+                            num[j] += mass[i] * wv
+                            den[j] += mass[i] / rho[i] * wv
+
+    out = SimpleNamespace(rates=rates, kernel_sums=kernel_sums)
+    _CACHE[scheme] = out
+    return out

@@ -1,4 +1,5 @@
-"""The time loop of one simulation: neighbour upkeep, rates, predictor-corrector, guards."""
+"""The time loop of one simulation: neighbour upkeep, rates, the integrator's step (core/stepping.py),
+guards."""
 import importlib
 import math
 from dataclasses import dataclass, field
@@ -6,9 +7,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import integrator as itg
+from .kernel import by_name
 from .neighbours import Grid, NeighbourList
 from .penetration import SolidRegions
 from .particles import FLUID, PISTON, ParticleSet
+from .scheme import Params, Scheme
+from .stepping import INTEGRATORS
 
 
 @dataclass
@@ -28,17 +32,24 @@ class SolverSetup:
     dt: float | None  # fixed step, or None for the variable step
     cfl: float
     density: str = "continuity"  # or "summation" (eq. 12)
-    delta: float = 0.0
-    delta_mode: str = "molteni"  # or "fourtakas"
-    tensile: bool = False
+    scheme: Scheme = Scheme()  # kernel, delta-SPH variant, tensile correction: compiled per value
+    delta: float = 0.0  # delta-SPH coefficient (scheme.diffusion != "none")
+    integrator: str = "predictor_corrector"  # core/stepping.py
+    verlet_steps: int = 40  # Verlet: a first-order step every this many steps
     rho_band: tuple = (0.5, 2.0)  # allowed rho/rho0 before the run is stopped
-    skin_factor: float = 0.1  # neighbour skin as a fraction of the largest support 2 h
+    skin_factor: float = 0.1  # neighbour skin as a fraction of the largest support radius
     drives: list = field(default_factory=list)  # PistonDrive per wavemaker, indexed by body
     solids: SolidRegions | None = None  # for the boundary-penetration guard
 
     @property
     def b(self):
         return self.c0 * self.c0 * self.rho0 / self.gamma  # eq. 14
+
+    def params(self):
+        """The run-time numbers of the pair loops, by name."""
+        return Params(alpha=self.alpha, eps_xsph=self.xsph_eps, g=self.g, delta=self.delta, c0=self.c0,
+                      rho0=self.rho0, b=self.b, gamma=self.gamma, dp=self.dp,
+                      hydro=self.rho0 * self.g / (self.c0 * self.c0))
 
 
 class BlowUp(RuntimeError):
@@ -67,14 +78,16 @@ class Solver:
         order = np.argsort(parts.pid, kind="stable")
         self.initial = {f: getattr(parts, f)[order] for f in self.RESET_FIELDS}
         self.dim = parts.dim
-        # Only the kernels of the scene's dimension are imported (and compiled).
-        self.pairs = importlib.import_module(f"sph_ros.core.pairs{self.dim}d")
+        if setup.integrator not in INTEGRATORS:
+            raise ValueError(f"unknown integrator {setup.integrator!r}; one of {', '.join(INTEGRATORS)}")
+        self.kernel = by_name(setup.scheme.kernel)
+        # Only the pair loops of the scene's dimension and Scheme are imported and compiled.
+        self.pairs = importlib.import_module(f"sph_ros.core.pairs{self.dim}d").build(setup.scheme)
         h_max = float(parts.h.max())
-        self.skin = setup.skin_factor * 2.0 * h_max
-        self.grid = Grid(setup.domain_lo, setup.domain_hi, 2.0 * h_max + self.skin)
-        self.prm = np.array([setup.alpha, setup.xsph_eps, setup.g, setup.delta,
-                             1.0 if setup.delta_mode == "fourtakas" else 0.0, setup.c0, setup.rho0, setup.b,
-                             setup.gamma, 1.0 if setup.tensile else 0.0, setup.dp])
+        support = self.kernel.support * h_max
+        self.skin = setup.skin_factor * support
+        self.grid = Grid(setup.domain_lo, setup.domain_hi, support + self.skin)
+        self.prm = setup.params()
         self.relaxing = bool(parts.relax.any())
         self.reset()
 
@@ -86,10 +99,7 @@ class Solver:
         for f, a in self.initial.items():
             getattr(self.p, f)[...] = a
         n, dim = self.p.n, self.dim
-        self.nl = NeighbourList(self.grid, self.skin, n)
-        self.pos_n = np.empty((n, dim))
-        self.vel_n = np.empty((n, dim))
-        self.rho_n = np.empty(n)
+        self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n)
         self.acc = np.zeros((n, dim))
         self.xsph = np.zeros((n, dim))
         self.drho = np.zeros(n)
@@ -116,22 +126,24 @@ class Solver:
                                         np.int64)  # per solid of setup.solids
         self.first_penetration = None  # (t, step, pid, solid name)
         self.guard_scratch = np.zeros((itg.CHUNKS, itg.GUARD_SLOTS + len(self.penetrations_by)), np.int64)
+        self.integrator = INTEGRATORS[self.setup.integrator](self)
         self._rebuild()
         itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
                      self.prho2, self.csound)
+        self.integrator.start(self)
 
     @property
     def n_boundary(self):
         return self.n_active - self.n_fluid
 
-    def _rebuild(self, extra=()):
-        """Sort the particles (and the per-row arrays in extra) by cell and list their neighbours."""
-        self.n_fluid, nb = self.nl.sort(self.p, extra)
+    def _rebuild(self):
+        """Sort the particles (and the integrator's per-row arrays) by cell and list their neighbours."""
+        self.n_fluid, nb = self.nl.sort(self.p, self.integrator.carried)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
         self.moved = 0.0
 
-    def _keep_list_valid(self, extra=()):
+    def _keep_list_valid(self):
         """After a position update: rebuild once some particle has moved half the skin since the last
         build, so that every pair closer than 2 h_ij is listed wherever the rates are next evaluated."""
         moved = math.sqrt(self.bounds.max())
@@ -140,7 +152,7 @@ class Solver:
                                                       self.bounds))
         self.moved = moved
         if moved >= 0.5 * self.skin:
-            self._rebuild(extra)
+            self._rebuild()
 
     def _rates(self):
         s, p, nl = self.setup, self.p, self.nl
@@ -153,32 +165,30 @@ class Solver:
         """CFL number times the smallest force / viscous bound of the last rates (Monaghan 1992)."""
         return itg.min_dt(self.dtmin, self.n_fluid)
 
-    def step(self):
-        """Advance one time step (Monaghan 1989 predictor-corrector)."""
-        s, p = self.setup, self.p
-        na, nf = self.n_active, self.n_fluid
-        self._rates()
-        dt = s.dt if s.dt else s.cfl * self.time_step_bound()
+    def _choose_dt(self, bound=None):
+        """The scene's fixed dt, or CFL times the bound of the last rates; a BlowUp if it is not usable."""
+        s = self.setup
+        dt = s.dt if s.dt else s.cfl * (self.time_step_bound() if bound is None else bound)
         if not math.isfinite(dt) or dt <= 0.0:
-            raise BlowUp(self.t, self.steps, int(np.argmin(self.dtmin[:nf])), "time step", f"dt = {dt}")
+            raise BlowUp(self.t, self.steps, int(np.argmin(self.dtmin[:self.n_fluid])), "time step", f"dt = {dt}")
         self.dt = dt
-        d0, u0 = self.disp.copy(), self.speed.copy()
-        for k, drive in enumerate(s.drives):
+        return dt
+
+    def _advance_drives(self, dt):
+        """Every wavemaker to t + dt: self.disp, self.speed."""
+        for k, drive in enumerate(self.setup.drives):
             self.disp[k], self.speed[k] = drive.advance(self.t + dt, dt)
-        # predictor (saves the state at t^n in pos_n, vel_n, rho_n)
-        itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc, self.drho,
-                    p.pos, p.vel, p.rho, self.nl.pos_built, self.bounds, True)
-        if s.drives:
-            itg.move_pistons(nf, na, p.kind, p.body, p.pos0, 0.5 * (d0 + self.disp), 0.5 * (u0 + self.speed),
-                             p.pos, p.vel)
-        self._keep_list_valid((self.pos_n, self.vel_n, self.rho_n))
-        self._rates()
-        itg.advance(self.n_fluid, self.n_active, dt, self.pos_n, self.vel_n, self.rho_n, self.xsph, self.acc,
-                    self.drho, p.pos, p.vel, p.rho, self.nl.pos_built, self.bounds, False)
-        nf, na = self.n_fluid, self.n_active
-        if s.drives:
-            itg.move_pistons(nf, na, p.kind, p.body, p.pos0, self.disp, self.speed, p.pos, p.vel)
-        self._keep_list_valid()
+
+    def _move_pistons(self, disp, speed):
+        if self.setup.drives:
+            itg.move_pistons(self.n_fluid, self.n_active, self.p.kind, self.p.body, self.p.pos0, disp, speed,
+                             self.p.pos, self.p.vel)
+
+    def step(self):
+        """Advance one time step with the scene's integrator."""
+        s, p = self.setup, self.p
+        dt = self.integrator.step(self)
+        nf = self.n_fluid
         if s.density == "summation" or self.relaxing:
             self._sums()
         if s.density == "summation":

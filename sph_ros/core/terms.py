@@ -1,10 +1,13 @@
-"""Pair terms shared by the 2D and 3D loops, as scalar functions inlined by Numba (the optional tensile
-and diffusion terms are called instead, to keep the compiled loop small)."""
+"""Pair terms shared by the 2D and 3D loops, as scalar functions inlined into them. The kernel id, the
+delta-SPH variant and the tensile switch are arguments here; the pair loops (core/pairs2d.py) pass
+them as constants of their compiled code (one compilation per Scheme), so the tests on them fold
+away and an option that is off leaves no code in the pair loop. Numeric parameters come from the
+named record Params (core/scheme.py) at run time."""
 import math
 
 from numba import njit
 
-from .kernel import dshape, shape
+from .kernel import by_name, dshape_of, shape_of
 
 
 @njit(cache=True, inline="always")
@@ -34,62 +37,59 @@ def reciprocals(r2, hi, hj, rhoi, rhoj):
     return r, t * d * b, 2.0 * t * a * rs, t * r * b, 2.0 * t * a * hs
 
 
+NO_DIFFUSION, MOLTENI, FOURTAKAS = 0, 1, 2  # delta-SPH variants (core/scheme.py DIFFUSION, in order)
+
+
+def constants(scheme):
+    """(kernel id, diffusion id, tensile): the compile-time constants of one Scheme's pair loops."""
+    from .scheme import DIFFUSION
+    return by_name(scheme.kernel).kid, DIFFUSION.index(scheme.diffusion), bool(scheme.tensile)
+
+
 @njit(cache=True)  # not inlined: an option, off by default, kept out of the hot loop's code size
-def tensile(pri, prj, q, q_dp):
+def tensile(pri, prj, q, q_dp, kid):
     """Tensile-instability term R_ij f_ij^4, f_ij = W(r)/W(dp), R_ij = R_i + R_j with R = -0.2 P/rho^2 where
     P < 0, else 0.01 P/rho^2 (Monaghan 2000), from pri = P_i/rho_i^2 and prj = P_j/rho_j^2."""
-    f = shape(q) / shape(q_dp)
+    f = shape_of(kid, q) / shape_of(kid, q_dp)
     f2 = f * f
     ri = -0.2 * pri if pri < 0.0 else 0.01 * pri
     rj = -0.2 * prj if prj < 0.0 else 0.01 * prj
     return (ri + rj) * f2 * f2
 
 
-@njit(cache=True)  # not inlined, as tensile
-def diffusion(delta, mode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, both_fluid):
-    """delta-SPH density diffusion: delta h c0 sum 2 (rho_j - rho_i) (r_ji . grad W)/r^2 V_j.
-
-    mode 0: Molteni & Colagrossi (2009), fluid pairs only; mode 1: Fourtakas et al. (2019), the
-    dynamic part rho - rho_hydrostatic, fluid and boundary neighbours.
-    """
-    if mode == 0.0 and not both_fluid:
-        return 0.0
-    drho = rhoj - rhoi
-    if mode == 1.0:
-        drho -= rho0 * ((1.0 + rho0 * g * zij / b) ** (1.0 / gamma) - 1.0)
-    # r_ji . grad_i W = -fac r2, so the term is -2 drho fac V_j
-    return -delta * hij * c0 * 2.0 * drho * fac * r2 / (r2 + 0.01 * hij * hij) * mj / rhoj
-
-
 @njit(cache=True, inline="always")
 def _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, hij, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, mi, mj, prm, norm,
-                dim, both_fluid):
-    """The terms both kinds of pair share, from the reciprocals of the pair: (f, cv, d_i, d_j, |mu_ij|,
-    W_ij / rho_ij) with grad_i W = fac r_ij (eq. 9), f = (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij [+ R f^4]) fac
-    (eq. 10), cv = fac v_ij . r_ij (eq. 13), d_i, d_j the delta-SPH diffusion of rho_i and rho_j, from
-    pri = P_i/rho_i^2, prj = P_j/rho_j^2 and the sound speeds ci, cj. prm = (alpha, eps_xsph, g, delta,
-    delta_mode, c0, rho0, b, gamma, tensile_on, dp); norm = alpha_D of the dimension dim."""
-    alpha, g, delta, dmode, c0, rho0, b, gamma, tens_on, dp = (
-        prm[0], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10])
-    inside = 1.0 if (r2 < 4.0 * hij * hij) & (r2 >= 1e-24) else 0.0
+                dim, both_fluid, kid, diff, tens, support2):
+    """(f, cv, d_i, d_j, |mu_ij|, W_ij / rho_ij) with grad_i W = fac r_ij, f = (P_i/rho_i^2 + P_j/rho_j^2
+    + Pi_ij [+ R f^4]) fac (eq. 10), cv = fac v_ij . r_ij (eq. 13), d_i, d_j the delta-SPH diffusion of
+    rho_i and rho_j. kid, diff, tens, support2: the Scheme's constants (`constants`)."""
+    inside = 1.0 if (r2 < support2 * hij * hij) & (r2 >= 1e-24) else 0.0
     q = r * ih
     ihd = ih * ih if dim == 2 else ih * ih * ih
-    fac = inside * norm * ihd * ih * dshape(q) * inv_r
+    fac = inside * norm * ihd * ih * dshape_of(kid, q) * inv_r
     # approaching pairs only: with v_ij . r_ij clipped at 0, Pi_ij = 0 for receding ones
-    pi_ij, mu = viscosity(min(vdotr, 0.0), hij, alpha, ci, cj, inv_d, inv_rho)
+    pi_ij, mu = viscosity(min(vdotr, 0.0), hij, prm.alpha, ci, cj, inv_d, inv_rho)
     pij = pri + prj + pi_ij
-    if tens_on:
-        pij += tensile(pri, prj, q, dp * ih)
+    if tens:
+        pij += tensile(pri, prj, q, prm.dp * ih, kid)
     d_i = 0.0
     d_j = 0.0
-    if delta > 0.0:
-        d_i = diffusion(delta, dmode, hij, c0, rhoi, rhoj, mj, r2, fac, zij, rho0, g, b, gamma, both_fluid)
-        d_j = diffusion(delta, dmode, hij, c0, rhoj, rhoi, mi, r2, fac, -zij, rho0, g, b, gamma, both_fluid)
-    return pij * fac, fac * vdotr, d_i, d_j, inside * mu, inside * inv_rho * norm * ihd * shape(q)
+    if diff == FOURTAKAS or (diff == MOLTENI and both_fluid):
+        # delta-SPH: D_i += -2 delta h c0 (rho_j - rho_i - rho^H_ji) (r_ij . grad_i W) / (r^2 + eta^2) V_j
+        # (Molteni & Colagrossi 2009); Fourtakas et al. (2019) remove the hydrostatic part, linearised:
+        # rho^H_ji = rho0 g z_ij / c0^2 (eq. 17 to first order), antisymmetric, so mass is conserved.
+        drho = rhoj - rhoi
+        if diff == FOURTAKAS:
+            drho -= prm.hydro * zij
+        psi = 2.0 * prm.delta * hij * prm.c0 * drho * fac * r2 * inv_d
+        d_i = -psi * mj / rhoj
+        d_j = psi * mi / rhoi
+    return pij * fac, fac * vdotr, d_i, d_j, inside * mu, inside * inv_rho * norm * ihd * shape_of(kid, q)
 
 
 @njit(cache=True, inline="always")
-def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim):
+def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2, csound, prm, norm, dim, kid, diff,
+                          tens, support2):
     """What the pair of fluid particle i and boundary particle j adds, evaluated once for both, with h_ij
     the mean smoothing length: (f, cv, d_i, d_j, |mu_ij|) of _pair_terms (delta-SPH: the Fourtakas
     variant only; Molteni's is between fluid particles)."""
@@ -97,12 +97,13 @@ def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2,
     r, inv_r, ih, inv_d, inv_rho = reciprocals(r2, hi, h[j], rhoi, rhoj)
     f, cv, d_i, d_j, mu, _ = _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, 0.5 * (hi + h[j]), vdotr, zij, rhoi,
                                          rhoj, prho2[i], prho2[j], csound[i], csound[j], mi, mj, prm, norm, dim,
-                                         False)
+                                         False, kid, diff, tens, support2)
     return f, cv, d_i, d_j, mu
 
 
 @njit(cache=True, inline="always")
-def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim):
+def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim, kid, diff, tens,
+                       support2):
     """What the pair of fluid particles i and j adds, evaluated once for both: _pair_terms with h_ij = h
     and m_j = m (fluid particles share them: one lattice, scene/geometry.py), including xw = W_ij / rho_ij
     for XSPH (eq. 16). Returns (f, cv, d_i, d_j, xw, |mu_ij|); one division for 1/r, 1/(r^2 + eta^2) and
@@ -112,5 +113,6 @@ def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, 
     rs = rhoi + rhoj
     t = 1.0 / (r * d * rs)
     f, cv, d_i, d_j, mu, xw = _pair_terms(r2, r, t * d * rs, 1.0 / h, t * r * rs, 2.0 * t * r * d, h, vdotr, zij,
-                                          rhoi, rhoj, pri, prj, ci, cj, m, m, prm, norm, dim, True)
+                                          rhoi, rhoj, pri, prj, ci, cj, m, m, prm, norm, dim, True, kid, diff, tens,
+                                          support2)
     return f, cv, d_i, d_j, xw, mu

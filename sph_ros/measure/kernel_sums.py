@@ -3,46 +3,60 @@ import math
 
 from numba import njit
 
-from ..core.kernel import w
+from ..core.kernel import shape_of
+
+_CACHE = {}
 
 
-@njit(cache=True)
-def point_sums(points, normals, pos, vel, rho, press, mass, h, start, origin, inv_cell, shape, strides, offsets,
-               out):
-    """For each point: out[:, 0] = sum m W (eq. 23), out[:, 1] = sum m/rho W, out[:, 2] = sum m/rho P W,
-    out[:, 3:3+dim] = sum m/rho v W. Fluid only (the first block of the cell-sorted particles).
-    When `normals` has a row per point, only fluid in front of the point, (x_j - x) . n > 0, counts
-    (the water a boundary face sees, not the water behind a thin wall)."""
-    dim = pos.shape[1]
-    sided = normals.shape[0] == points.shape[0]
-    for p in range(points.shape[0]):
-        for c in range(out.shape[1]):
-            out[p, c] = 0.0
-        c0 = 0
-        inside = True
-        for d in range(dim):
-            ic = int((points[p, d] - origin[d]) * inv_cell)
-            if ic < 1 or ic > shape[d] - 2:
-                inside = False
-            c0 += ic * strides[d]
-        if not inside:
-            continue
-        for o in offsets:
-            cc = c0 + o
-            for j in range(start[cc], start[cc + 1]):
-                r2 = 0.0
-                ahead = 0.0
-                for d in range(dim):
-                    e = points[p, d] - pos[j, d]
-                    r2 += e * e
-                    if sided:
-                        ahead -= e * normals[p, d]
-                if r2 >= 4.0 * h[j] * h[j] or (sided and ahead <= 0.0):
-                    continue
-                wv = w(math.sqrt(r2), h[j], dim)
-                vol = mass[j] / rho[j] * wv
-                out[p, 0] += mass[j] * wv
-                out[p, 1] += vol
-                out[p, 2] += vol * press[j]
-                for d in range(dim):
-                    out[p, 3 + d] += vol * vel[j, d]
+def point_sums_of(kernel):
+    """point_sums compiled for one kernel (core/kernel.py): its id, norm and support are constants (only
+    numbers in the closure, so Numba's disk cache finds it again)."""
+    if kernel.name in _CACHE:
+        return _CACHE[kernel.name]
+    kid = kernel.kid
+    norms = kernel.norms
+    support2 = kernel.support * kernel.support
+
+    @njit(cache=True)
+    def point_sums(points, normals, pos, vel, rho, press, mass, h, start, origin, inv_cell, shape, strides, offsets,
+                   out):
+        """For each point: out[:, 0] = sum m W (eq. 23), out[:, 1] = sum m/rho W, out[:, 2] = sum m/rho P W,
+        out[:, 3:3+dim] = sum m/rho v W. Fluid only (the first block of the cell-sorted particles).
+        When `normals` has a row per point, only fluid in front of the point, (x_j - x) . n > 0, counts
+        (the water a boundary face sees, not the water behind a thin wall)."""
+        dim = pos.shape[1]
+        sided = normals.shape[0] == points.shape[0]
+        for p in range(points.shape[0]):
+            for c in range(out.shape[1]):
+                out[p, c] = 0.0
+            c0 = 0
+            inside = True
+            for d in range(dim):
+                ic = int((points[p, d] - origin[d]) * inv_cell)
+                if ic < 1 or ic > shape[d] - 2:
+                    inside = False
+                c0 += ic * strides[d]
+            if not inside:
+                continue
+            for o in offsets:
+                cc = c0 + o
+                for j in range(start[cc], start[cc + 1]):
+                    r2 = 0.0
+                    ahead = 0.0
+                    for d in range(dim):
+                        e = points[p, d] - pos[j, d]
+                        r2 += e * e
+                        if sided:
+                            ahead -= e * normals[p, d]
+                    if r2 >= support2 * h[j] * h[j] or (sided and ahead <= 0.0):
+                        continue
+                    wv = norms[dim - 1] / h[j] ** dim * shape_of(kid, math.sqrt(r2) / h[j])
+                    vol = mass[j] / rho[j] * wv
+                    out[p, 0] += mass[j] * wv
+                    out[p, 1] += vol
+                    out[p, 2] += vol * press[j]
+                    for d in range(dim):
+                        out[p, 3 + d] += vol * vel[j, d]
+
+    _CACHE[kernel.name] = point_sums
+    return point_sums

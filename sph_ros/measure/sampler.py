@@ -9,7 +9,7 @@ import numpy as np
 
 from ..core.particles import PISTON, STRUCTURE
 from ..scene.derived import spacing, tank_box
-from .kernel_sums import point_sums
+from .kernel_sums import point_sums_of
 
 
 WET_FACE = 0.1  # sum (m/rho) W of the water in front of a face particle: 0.24 on a wetted wall
@@ -68,7 +68,7 @@ class Measurements:
         out = np.zeros((len(points), 3 + self.dim))
         press = s.pressures()
         normals = np.zeros((0, self.dim)) if normals is None else np.ascontiguousarray(normals, dtype=np.float64)
-        point_sums(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press, p.mass, p.h,
+        point_sums_of(s.kernel)(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press, p.mass, p.h,
                    nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
         return out
 
@@ -76,7 +76,7 @@ class Measurements:
         """Highest z where the kernel mass sum (eq. 23) reaches rho0/2, located by a scan at h/2 from the
         top and bisection to h/100; the floor when the gauge is dry."""
         rho_half = 0.5 * self.scene["physics"]["rho0"]
-        zs = np.arange(self.top + 2 * self.h, self.floor, -0.5 * self.h)
+        zs = np.arange(self.top + self.solver.kernel.support * self.h, self.floor, -0.5 * self.h)
         col = self._column(x, y, zs)
         wet = np.nonzero(self._sums(col)[:, 0] >= rho_half)[0]
         if not len(wet):

@@ -5,6 +5,7 @@ import warnings
 import numpy as np
 
 from ..core.wavemaker import Script
+from ..core.stepping import acoustic_cfl
 from .derived import BYTES_PER_PARTICLE, domain_box, estimate_particles, spacing, stable_dt_limit, water_depth
 
 EPS = 1e-9
@@ -117,12 +118,13 @@ def _physics(scene, problems):
         problems.append(("guards.density_band", f"{band}: expected [low, high] with low < 1 < high (rho/rho0)"))
     if time["dt"] is not None:
         limit = stable_dt_limit(scene)
+        rule = f"{acoustic_cfl(time['integrator']):g} h / c0 for {time['integrator']}"
         if time["dt"] > limit and not time["allow_unstable_dt"]:
             problems.append(("time.dt", f"{time['dt']:g} s exceeds the stability limit {limit:.4g} s "
-                                        f"(0.4 h / c0); lower it, leave it null for the variable step, or set "
+                                        f"({rule}); lower it, leave it null for the variable step, or set "
                                         f"time.allow_unstable_dt: true"))
         elif time["dt"] > limit:
-            warnings.warn(f"time.dt = {time['dt']:g} s exceeds the stability limit {limit:.4g} s (0.4 h / c0); "
+            warnings.warn(f"time.dt = {time['dt']:g} s exceeds the stability limit {limit:.4g} s ({rule}); "
                           f"running anyway (time.allow_unstable_dt: true)", UnstableDtWarning, stacklevel=2)
     if time["dt"] is not None and time["dt"] > time["t_end"]:
         problems.append(("time.dt", f"{time['dt']:g} s is longer than time.t_end = {time['t_end']:g} s"))

@@ -4,6 +4,9 @@ import math
 import numpy as np
 
 from ..core.eos import seed_c0
+from ..core.kernel import by_name
+from ..core.scheme import Scheme
+from ..core.stepping import acoustic_cfl
 
 BYTES_PER_PARTICLE = {2: 1050, 3: 1150}  # peak resident set per particle, measured at 300k-400k
 
@@ -30,7 +33,7 @@ def domain_box(scene):
         return np.array(d["min"]), np.array(d["max"])
     lo, hi = tank_box(scene)
     dx, ds, h, hb, layers = spacing(scene)
-    pad = layers * ds + 2.0 * max(h, hb)
+    pad = layers * ds + support(scene) * max(h, hb)
     lo, hi = lo - pad, hi + pad
     hi[-1] += 0.5 * (tank_box(scene)[1][-1] - tank_box(scene)[0][-1])
     return lo, hi
@@ -50,10 +53,23 @@ def sound_speed(scene):
     return p["c0"] or seed_c0(p["gravity"], water_depth(scene), p["c0_factor"])
 
 
-def stable_dt_limit(scene, cfl_max=0.4):
-    """Largest fixed dt that the acoustic (CFL) criterion allows before the run starts: cfl h / c0."""
+def scheme_of(scene):
+    """The compile-time options of the scene's pair loops (core/scheme.py)."""
+    p = scene["physics"]
+    diffusion = p["diffusion_variant"] if p["density_diffusion"] > 0.0 else "none"
+    return Scheme(kernel=scene["resolution"]["kernel"], diffusion=diffusion, tensile=p["tensile_correction"])
+
+
+def support(scene):
+    """The kernel's support radius in units of h."""
+    return by_name(scene["resolution"]["kernel"]).support
+
+
+def stable_dt_limit(scene):
+    """Largest fixed dt that the acoustic criterion of the scene's integrator allows before the run
+    starts: C h / c0, C from core/stepping.py (0.4 for the predictor-corrector)."""
     dx, ds, h, hb, layers = spacing(scene)
-    return cfl_max * h / sound_speed(scene)
+    return acoustic_cfl(scene["time"]["integrator"]) * h / sound_speed(scene)
 
 
 def estimate_particles(scene):

@@ -12,7 +12,7 @@ from ..core.eos import hydrostatic_density
 from ..core.particles import FLUID, PISTON, STRUCTURE, WALL, ParticleSet
 from ..core.solver import SolverSetup
 from ..core.wavemaker import PistonDrive
-from .derived import domain_box, sound_speed, spacing, tank_box, water_depth
+from .derived import domain_box, scheme_of, sound_speed, spacing, support, tank_box, water_depth
 from .solids import solid_regions
 
 
@@ -190,7 +190,8 @@ class _Builder:
         top = np.full(len(pts), -np.inf)
         for b in self.scene["fluid"]:
             lo, hi = np.array(b["min"]), np.array(b["max"])
-            over = np.all((pts[:, :-1] >= lo[:-1] - 2 * self.h) & (pts[:, :-1] <= hi[:-1] + 2 * self.h), axis=1)
+            reach = support(self.scene) * self.h  # a point within the kernel support of the block
+            over = np.all((pts[:, :-1] >= lo[:-1] - reach) & (pts[:, :-1] <= hi[:-1] + reach), axis=1)
             top[over] = np.maximum(top[over], hi[-1])
         return top
 
@@ -232,5 +233,6 @@ def build_setup(scene):
     return SolverSetup(
         particles=parts, domain_lo=lo, domain_hi=hi, rho0=rho0, g=g, c0=c0, gamma=gamma, alpha=phys["alpha"],
         xsph_eps=phys["xsph_eps"], dp=bld.dx, dt=t["dt"], cfl=t["cfl"], density=phys["density"],
-        delta=phys["density_diffusion"], delta_mode=phys["diffusion_variant"], tensile=phys["tensile_correction"],
+        scheme=scheme_of(scene), delta=phys["density_diffusion"], integrator=t["integrator"],
+        verlet_steps=t["verlet_steps"],
         rho_band=tuple(scene["guards"]["density_band"]), drives=drives, solids=solid_regions(scene))

@@ -5,6 +5,7 @@ import yaml
 
 from .checks import check_geometry
 from .errors import SceneError
+from .profiles import apply_profile
 from .schema import SCHEMA, validate
 
 
@@ -36,6 +37,7 @@ def load_scene(path_or_doc, overrides=()):
     scene = validate(doc, SCHEMA, "", dim, problems)
     if problems:
         raise SceneError(problems)
+    apply_profile(scene)
     problems = check_geometry(scene)
     if problems:
         raise SceneError(problems)

@@ -6,6 +6,9 @@ of sections; `Vec()` a list of floats of the scene's dimension (x, z in 2D; x, y
 import math
 import re
 
+from ..core.scheme import INTEGRATORS
+from .profiles import PROFILE_NAMES
+
 REQUIRED = object()
 _FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
@@ -69,7 +72,7 @@ SCHEMA = {
         "boundary_h_over_dx": F(float, None, lo=0.5, hi=3.0, nullable=True),
         "boundary_layers": F(int, 2, lo=1, hi=4),
         "lattice": F(str, "cartesian", choices=("cartesian", "staggered")),
-        "kernel": F(str, "cubic_spline", choices=("cubic_spline",)),
+        "kernel": F(str, None, choices=("cubic_spline", "wendland_c2"), nullable=True),  # null: the profile's
     },
     "physics": {
         "rho0": F(float, 1000.0, lo=1.0, hi=1e5),
@@ -82,13 +85,16 @@ SCHEMA = {
         "xsph_eps": F(float, 0.5, lo=0.0, hi=1.0),
         "density": F(str, "continuity", choices=("continuity", "summation")),
         "tensile_correction": F(bool, False),
-        "density_diffusion": F(float, 0.0, lo=0.0, hi=1.0),
-        "diffusion_variant": F(str, "molteni", choices=("molteni", "fourtakas")),
+        "density_diffusion": F(float, None, lo=0.0, hi=1.0, nullable=True),  # null: the profile's
+        "diffusion_variant": F(str, None, choices=("molteni", "fourtakas"), nullable=True),  # null: the profile's
+        "profile": F(str, "seed", choices=PROFILE_NAMES),  # scene/profiles.py: defaults of the null fields
     },
     "time": {
         "t_end": F(float, lo=0.0, lo_open=True, hi=1e6),
         "dt": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
         "cfl": F(float, 0.2, lo=0.0, lo_open=True, hi=1.0),
+        "integrator": F(str, None, choices=INTEGRATORS, nullable=True),  # null: the profile's
+        "verlet_steps": F(int, 40, lo=2, hi=10000),
         "allow_unstable_dt": F(bool, False),
     },
     "tank": {"min": Vec(None), "max": Vec(None), "walls": ListOf(F(str, choices=WALLS), default=list(WALLS))},

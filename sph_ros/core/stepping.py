@@ -1,0 +1,131 @@
+"""The time integrators (`time.integrator`), each with its stable-step rule.
+
+- `predictor_corrector`: Monaghan (1989), the seed's: two rate evaluations per step.
+- `verlet`: Monaghan (1994), as DualSPHysics: one rate evaluation per step, leapfrog over 2 dt with a
+  first-order step every `verlet_steps` steps.
+- `symplectic`: position Verlet (drift-kick-drift, Leimkuhler & Reich): one rate evaluation per step,
+  at the half step, from a state extrapolated with the last rates.
+
+Variable dt for all three: dt = CFL min(sqrt(h / |a|), h / (c + max |mu|)) (Monaghan 1992), from the
+last rates. A fixed dt must stay below acoustic_cfl h / c0: the linear stability limit of each
+scheme on an undamped oscillation, omega dt < 2 for the kick-drift-kick and drift-kick-drift pairs
+and omega dt < 1 for the leapfrog over 2 dt, with omega ~ c0 / h and a margin of 5 (PC and
+symplectic: 0.4) and of 2.5 (Verlet: 0.4 / 2 = 0.2).
+"""
+import numpy as np
+
+from . import integrator as itg
+
+
+class PredictorCorrector:
+    """Monaghan (1989): rates at t^n, x^{n+1/2} = x^n + dt/2 V^n, rates at t^{n+1/2}, corrector."""
+
+    name = "predictor_corrector"
+    evaluations = 2
+    acoustic_cfl = 0.4
+
+    def __init__(self, s):
+        n, dim = s.p.n, s.dim
+        self.pos_n = np.empty((n, dim))
+        self.vel_n = np.empty((n, dim))
+        self.rho_n = np.empty(n)
+        self.carried = (self.pos_n, self.vel_n, self.rho_n)
+
+    def start(self, s):
+        pass
+
+    def step(self, s):
+        p = s.p
+        s._rates()
+        dt = s._choose_dt()
+        d0, u0 = s.disp.copy(), s.speed.copy()
+        s._advance_drives(dt)
+        nf, na = s.n_fluid, s.n_active
+        itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc, s.drho,
+                    p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, True)  # predictor; saves t^n
+        s._move_pistons(0.5 * (d0 + s.disp), 0.5 * (u0 + s.speed))
+        s._keep_list_valid()
+        s._rates()
+        itg.advance(s.n_fluid, s.n_active, dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc, s.drho,
+                    p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, False)  # corrector
+        s._move_pistons(s.disp, s.speed)
+        s._keep_list_valid()
+        return dt
+
+
+class Verlet:
+    """Monaghan (1994) Verlet: one rate evaluation at t^n; every verlet_steps-th step is first order."""
+
+    name = "verlet"
+    evaluations = 1
+    acoustic_cfl = 0.2
+
+    def __init__(self, s):
+        n, dim = s.p.n, s.dim
+        self.every = s.setup.verlet_steps
+        self.vel_m1 = np.empty((n, dim))
+        self.rho_m1 = np.empty(n)
+        self.carried = (self.vel_m1, self.rho_m1)
+
+    def start(self, s):
+        pass  # the first step is a first-order one: it needs no state at t^{-1}
+
+    def step(self, s):
+        p = s.p
+        s._rates()
+        dt = s._choose_dt()
+        s._advance_drives(dt)
+        euler = s.steps % self.every == 0
+        itg.verlet_advance(s.n_fluid, s.n_active, dt, euler, p.pos, p.vel, p.rho, self.vel_m1, self.rho_m1, s.xsph,
+                           s.acc, s.drho, s.nl.pos_built, s.bounds)
+        s._move_pistons(s.disp, s.speed)
+        s._keep_list_valid()
+        return dt
+
+
+class Symplectic:
+    """Position Verlet: drift dt/2, rates at t^{n+1/2}, kick dt, drift dt/2. The step size comes from the
+    last rates (those of the previous half step; at the start, rates at t = 0)."""
+
+    name = "symplectic"
+    evaluations = 1
+    acoustic_cfl = 0.4
+
+    def __init__(self, s):
+        n, dim = s.p.n, s.dim
+        self.vel_n = np.empty((n, dim))
+        self.rho_n = np.empty(n)
+        self.corr = np.zeros((n, dim))  # XSPH correction of the last rates
+        self.carried = (self.vel_n, self.rho_n, self.corr, s.acc, s.drho)
+        self.bound = 0.0
+
+    def start(self, s):
+        s._rates()
+        nf = s.n_fluid
+        self.corr[:nf] = s.xsph[:nf] - s.p.vel[:nf]
+        self.bound = s.time_step_bound()
+
+    def step(self, s):
+        p = s.p
+        dt = s._choose_dt(self.bound)
+        d0, u0 = s.disp.copy(), s.speed.copy()
+        s._advance_drives(dt)
+        itg.symplectic_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n, self.rho_n, self.corr,
+                             s.acc, s.drho, s.nl.pos_built, s.bounds)
+        s._move_pistons(0.5 * (d0 + s.disp), 0.5 * (u0 + s.speed))
+        s._keep_list_valid()
+        s._rates()
+        self.bound = s.time_step_bound()
+        itg.symplectic_kick_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n, self.rho_n, self.corr,
+                                  s.xsph, s.acc, s.drho, s.nl.pos_built, s.bounds)
+        s._move_pistons(s.disp, s.speed)
+        s._keep_list_valid()
+        return dt
+
+
+INTEGRATORS = {c.name: c for c in (PredictorCorrector, Verlet, Symplectic)}
+
+
+def acoustic_cfl(name):
+    """The fixed-dt limit factor C of dt <= C h / c0 for the integrator name."""
+    return INTEGRATORS[name].acoustic_cfl
