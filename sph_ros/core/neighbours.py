@@ -2,8 +2,9 @@
 
 Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that
 each block is contiguous and neighbours sit close in memory. The neighbour list (CSR, int32) holds
-every pair closer than the kernel's support (support x h_ij) + skin once: fluid row i lists its fluid neighbours j > i (its own cell
-after i, then the forward half of the cell stencil), up to split[i], then all its boundary neighbours;
+every pair closer than the kernel's support radius (support x h_ij) + skin once: fluid row i lists its
+fluid neighbours j > i (its own cell after i, then the forward half of the cell stencil), up to
+split[i], then all its boundary neighbours;
 boundary rows list nothing (every pair involving water is held by its fluid row). The pair loops add
 each pair's contribution to both particles. The list stays valid while no particle has moved half the
 skin since the build (the solver checks after every position update). Row i runs from ptr[i] to

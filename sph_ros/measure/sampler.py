@@ -68,8 +68,8 @@ class Measurements:
         out = np.zeros((len(points), 3 + self.dim))
         press = s.pressures()
         normals = np.zeros((0, self.dim)) if normals is None else np.ascontiguousarray(normals, dtype=np.float64)
-        point_sums_of(s.kernel)(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press, p.mass, p.h,
-                   nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
+        point_sums_of(s.kernel)(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press,
+                                p.mass, p.h, nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
         return out
 
     def surface(self, x, y=0.0):

@@ -98,7 +98,8 @@ def cases():
                          checks=(_hammer(f), NO_LEAK)))
     for f, expect in ((0.5, STABLE), (1.0, STABLE), (1.5, BLOW_UP), (2.0, BLOW_UP), (3.0, BLOW_UP)):
         rows.append(Case(f"dt = {f:g} x limit", "fixed dt sweep", "dam_break",
-                         f"dam break, fixed dt = {f:g} x the load-time limit 0.4 h/c0 of the predictor-corrector (allow_unstable_dt)", expect,
+                         f"dam break, fixed dt = {f:g} x the load-time limit 0.4 h/c0 (predictor-corrector; "
+                         f"allow_unstable_dt)", expect,
                          both=["time.allow_unstable_dt=true"], dt_factor=f,
                          checks=(_hammer(10),) if expect == STABLE else ()))
     for scene in ("dam_break", "still_water"):
