@@ -1,11 +1,13 @@
 """PySPH peer for `sph-ros bench`: PySPH's own 2D dam break example (1 m x 2 m column, 4 m x 4 m tank,
 WCSPH scheme with its defaults) at a chosen dx, with h = hdx dx and m = rho0 dx^2 taken from that dx
-(the stock example keeps them from its default dx = 0.03 when --dx changes).
+(the stock example keeps them from its default dx = 0.03 when --dx changes). --c0 sets the speed of
+sound (the example's own is 10 sqrt(2 g H) = 62.6 m/s; `sph-ros bench` passes its scene's 10 sqrt(g H)
+= 44.3 m/s, so that both codes run the same case and their simulated time per wall time compares).
 
 Run with PySPH's interpreter, e.g.
-    /tmp/pysph-venv/bin/python benchmarks/pysph_dam_break_2d.py --dx 0.005 --max-steps 200 --openmp \
-        --disable-output -d /tmp/pysph_out
-Prints one JSON line: particles (fluid, boundary), steps, wall time of the solver loop.
+    /tmp/pysph-venv/bin/python benchmarks/pysph_dam_break_2d.py --c0 44.29 --dx 0.005 --max-steps 200 \
+        --openmp --disable-output -d /tmp/pysph_out
+Prints one JSON line: particles (fluid, boundary), steps, wall time of the solver loop, simulated time.
 """
 import json
 import sys
@@ -39,10 +41,20 @@ class DamBreakAtDx(db.DamBreak2D):
         return [fluid, boundary]
 
 
+def _take_c0(argv):
+    """Remove --c0 VALUE from argv (PySPH's parser does not know it) and set the example's c0 and B."""
+    if "--c0" in argv:
+        k = argv.index("--c0")
+        db.co = float(argv[k + 1])
+        db.B = db.co * db.co * db.ro / db.gamma
+        del argv[k:k + 2]
+
+
 if __name__ == "__main__":
+    _take_c0(sys.argv)
     app = DamBreakAtDx()
     t0 = time.perf_counter()
     app.run()
     wall = time.perf_counter() - t0
     print(json.dumps({"fluid": app.counts[0], "boundary": app.counts[1], "steps": app.solver.count,
-                      "wall_s": wall, "t": app.solver.t}), file=sys.stderr)
+                      "wall_s": wall, "t": app.solver.t, "c0": db.co}), file=sys.stderr)

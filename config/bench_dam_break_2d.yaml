@@ -5,7 +5,6 @@ description: >
 dimensions: 2
 resolution:
   dx: 0.02
-  h_over_dx: 1.3
   boundary_layers: 4    # as PySPH's example
 physics:
   alpha: 0.05

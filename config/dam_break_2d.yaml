@@ -6,11 +6,9 @@ description: >
 dimensions: 2
 resolution:
   dx: 0.0073            # L / 20
-  h_over_dx: 1.3
   lattice: cartesian
 physics:
   alpha: 0.05           # SPHysics dam-break value
-  xsph_eps: 0.5
 time:
   t_end: 0.6
   cfl: 0.2

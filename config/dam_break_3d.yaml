@@ -5,7 +5,6 @@ description: >
 dimensions: 3
 resolution:
   dx: 0.025
-  h_over_dx: 1.3
 physics:
   alpha: 0.05
 time:

@@ -8,10 +8,8 @@ description: >
 dimensions: 2
 resolution:
   dx: 0.025
-  h_over_dx: 1.3
 physics:
   alpha: 0.05
-  xsph_eps: 0.5
 time:
   t_end: 10.0
   cfl: 0.2

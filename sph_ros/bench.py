@@ -13,6 +13,7 @@ steps follow before timing. At k = 1 the coarse run itself is timed.
 import argparse
 import dataclasses
 import json
+import math
 import os
 import platform
 import re
@@ -37,6 +38,7 @@ DEFAULT_PEER_PYTHON = "/tmp/pysph-venv/bin/python"
 FULL = [(2, 0.0105, 1), (2, 0.0105, 2), (2, 0.0105, 4), (2, 0.0105, 5), (3, 0.029, 2), (3, 0.023, 2), (3, 0.0195, 3)]
 QUICK = [(2, 0.021, 1), (2, 0.021, 2), (3, 0.04, 2)]
 PARTICLE_STEPS = {2: 1e7, 3: 5e6}  # work per timed window (full run; quick: a tenth)
+PROFILES = ("seed", "modern")  # every case runs under both (physics.profile)
 
 
 def add_arguments(p):
@@ -70,8 +72,9 @@ def _coarse_state(dim, dx_c, out):
     return pos[keep], vel[keep], rho[keep]
 
 
-def _flowing_solver(dim, dx_c, k, out, seed=1):
-    """A Solver at spacing dx_c / k in the flowing state (see the module docstring)."""
+def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
+    """A Solver at spacing dx_c / k in the flowing state (see the module docstring), with the scene
+    overrides given (e.g. the profile)."""
     from .core.particles import FLUID, ParticleSet
     from .core.solver import Solver
     from .scene import load_scene
@@ -79,7 +82,7 @@ def _flowing_solver(dim, dx_c, k, out, seed=1):
 
     pos_c, vel_c, rho_c = _coarse_state(dim, dx_c, out)
     dx = dx_c / k
-    setup = build_setup(load_scene(SCENES[dim], [f"resolution.dx={dx}"]))
+    setup = build_setup(load_scene(SCENES[dim], [f"resolution.dx={dx}", *overrides]))
     parts = setup.particles
     fl = parts.kind == FLUID
     mass, h = parts.mass[fl][0], parts.h[fl][0]
@@ -104,11 +107,12 @@ def _flowing_solver(dim, dx_c, k, out, seed=1):
 
 
 def _pairs_within(s):
-    """Listed pairs closer than 2 h_ij (what the pair loops actually interact), each pair once."""
+    """Listed pairs within the kernel's support (what the pair loops actually interact), each pair once."""
+    half = 0.5 * s.kernel.support
     from numba import njit, prange
 
     @njit(parallel=True, cache=True)
-    def count(n, pos, h, ptr, nbr):
+    def count(n, pos, h, ptr, nbr, half):
         total = 0
         for i in prange(n):
             c = 0
@@ -118,13 +122,13 @@ def _pairs_within(s):
                 for d in range(pos.shape[1]):
                     e = pos[i, d] - pos[j, d]
                     r2 += e * e
-                rc = h[i] + h[j]
+                rc = half * (h[i] + h[j])
                 if r2 < rc * rc:
                     c += 1
             total += c
         return total
 
-    return int(count(s.n_active, s.p.pos, s.p.h, s.nl.ptr, s.nl.nbr))
+    return int(count(s.n_active, s.p.pos, s.p.h, s.nl.ptr, s.nl.nbr, half))
 
 
 def _window(s, steps, threads):
@@ -143,9 +147,9 @@ def _window(s, steps, threads):
     within = 0.5 * (within0 + within1)
     return {"threads": threads, "steps": steps, "wall_s": wall, "cpu_s": cpu, "particle_steps_per_s": steps * n / wall,
             "particle_steps_per_cpu_s": steps * n / cpu,  # on 1 thread: the rate had it had a core to itself
-            "pairs_listed_per_particle": listed / n, "pairs_within_2h_per_particle": within / n,
-            "pair_interactions_per_s": 2 * within * steps / wall,  # each pair once, two rate evaluations a step
-            "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0}
+            "pairs_listed_per_particle": listed / n, "pairs_within_support_per_particle": within / n,
+            "pair_interactions_per_s": s.integrator.evaluations * within * steps / wall,  # each pair once
+            "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0, "sim_s_per_wall_s": (s.t - t0) / wall}
 
 
 def _solver_bytes(s):
@@ -154,7 +158,7 @@ def _solver_bytes(s):
     return sum(a.nbytes for a in arrays)
 
 
-def child_case(spec, out, quick):
+def child_case(spec, out, quick, profile):
     import numba  # noqa: F401 (the baseline below includes the interpreter, numpy, Numba and the project)
 
     from .core import solver  # noqa: F401
@@ -162,7 +166,7 @@ def child_case(spec, out, quick):
 
     dim, dx_c, k = spec
     base_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    s = _flowing_solver(dim, dx_c, k, out)
+    s = _flowing_solver(dim, dx_c, k, out, overrides=[f"physics.profile={profile}"])
     for _ in range(10):  # warm-up: JIT cache load, first rebuilds after the split
         s.step()
     work = PARTICLE_STEPS[dim] * (0.1 if quick else 1.0)
@@ -170,12 +174,55 @@ def child_case(spec, out, quick):
     runs = [_window(s, steps, 2), _window(s, steps, 1), _window(s, steps, 2)]
     two = [r for r in runs if r["threads"] == 2]
     best2 = max(two, key=lambda r: r["particle_steps_per_s"])
-    return {"dim": dim, "dx": dx_c / k, "k": k, "fluid": s.n_fluid, "boundary": s.n_boundary,
+    return {"dim": dim, "dx": dx_c / k, "k": k, "profile": profile, "integrator": s.setup.integrator,
+            "scheme": s.setup.scheme._asdict(), "fluid": s.n_fluid, "boundary": s.n_boundary,
             "particles": s.n_active, "t": s.t, "threads_2": best2, "threads_1": runs[1],
             "speedup_2_over_1": best2["particle_steps_per_s"] / runs[1]["particle_steps_per_s"],
             "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
             "rss_before_particles_bytes": base_rss, "solver_array_bytes": _solver_bytes(s),
-            "skin_over_2h": s.setup.skin_factor, "max_density_error": s.density_error()}
+            "skin_over_support": s.setup.skin_factor, "max_density_error": s.density_error()}
+
+
+# What delta-SPH and the kernel cost: (label, overrides), all on the Verlet integrator.
+SCHEME_COST = [
+    ("cubic spline", ["resolution.kernel=cubic_spline", "physics.density_diffusion=0"]),
+    ("cubic spline + delta-SPH Fourtakas 0.1", ["resolution.kernel=cubic_spline", "physics.density_diffusion=0.1",
+                                                "physics.diffusion_variant=fourtakas"]),
+    ("Wendland C2", ["resolution.kernel=wendland_c2", "physics.density_diffusion=0"]),
+    ("Wendland C2 + delta-SPH Fourtakas 0.1", ["resolution.kernel=wendland_c2", "physics.density_diffusion=0.1",
+                                               "physics.diffusion_variant=fourtakas"]),
+]
+
+
+def child_scheme_cost(spec, out, quick):
+    """Time per rate evaluation and per step of each SCHEME_COST variant on one flowing state, 2 threads,
+    timed in turns (round-robin, best of 3 rounds), so that the ratios share the machine's state."""
+    import numba
+
+    numba.set_num_threads(2)
+    dim, dx_c, k = spec
+    solvers = []
+    for label, ov in SCHEME_COST:
+        s = _flowing_solver(dim, dx_c, k, out, overrides=["time.integrator=verlet", *ov])
+        for _ in range(10):
+            s.step()
+        solvers.append((label, s))
+    n_rates = 20 if quick else 60
+    best = {label: [math.inf, math.inf] for label, _ in SCHEME_COST}
+    for _ in range(3):
+        for label, s in solvers:
+            t0 = time.perf_counter()
+            for _ in range(n_rates):
+                s._rates()
+            t1 = time.perf_counter()
+            for _ in range(n_rates):
+                s.step()
+            t2 = time.perf_counter()
+            best[label][0] = min(best[label][0], (t1 - t0) / n_rates)
+            best[label][1] = min(best[label][1], (t2 - t1) / n_rates)
+    return {"dim": dim, "dx": dx_c / k, "particles": solvers[0][1].n_active,
+            "variants": [{"label": label, "rates_s": best[label][0], "step_s": best[label][1]}
+                         for label, _ in SCHEME_COST]}
 
 
 def child_prepare(spec, out):
@@ -239,8 +286,9 @@ def streamed_bytes_per_particle_step(case):
     fluid = nf * (24 + 2 * v + 5 * 8 + 3 * v + 2 * 8 + 2 * v + 7 * 8)  # ptr/split, own data, out, gathered
     bnd = nb * (8 + 8)  # drho zeroed, then written by the fluid rows' pairs
     pairs = 4 * case["threads_2"]["pairs_listed_per_particle"] * n
-    rates = 2 * (eos + fluid + bnd + pairs)
-    advance = nf * (9 * v + 5 * v) + n * (32 + 24)  # predictor (saves x^n, v^n) + corrector; densities
+    evaluations = 2 if case["integrator"] == "predictor_corrector" else 1
+    rates = evaluations * (eos + fluid + bnd + pairs)
+    advance = nf * (9 * v + 5 * v) + n * (32 + 24)  # two position updates (PC, symplectic; Verlet: one, as much)
     guard = n * (2 * v + 9)
     return (rates + advance + guard) / n
 
@@ -277,10 +325,19 @@ def _startup(dim):
     return res
 
 
-def _peer(python, dx, steps, threads):
-    """PySPH's 2D dam break at dx: (fluid, boundary, steps, solver-loop wall) or None."""
+def _scene_c0():
+    """The 2D bench scene's speed of sound, given to the peer so that both run the same case."""
+    from .scene import load_scene
+    from .scene.derived import sound_speed
+
+    return sound_speed(load_scene(SCENES[2]))
+
+
+def _peer(python, dx, steps, threads, c0):
+    """PySPH's 2D dam break at dx and c0: particles, steps, solver-loop wall and simulated time."""
     with tempfile.TemporaryDirectory() as d:
-        r = subprocess.run([python, str(PEER), "--dx", str(dx), "--max-steps", str(steps), "--openmp",
+        r = subprocess.run([python, str(PEER), "--c0", f"{c0:.6g}", "--dx", str(dx), "--max-steps", str(steps),
+                            "--openmp",
                             "--disable-output", "-d", d], capture_output=True, text=True, timeout=1800,
                            env={**os.environ, "OMP_NUM_THREADS": str(threads)})
     m = re.search(r"Run took: ([0-9.eE+-]+) secs", r.stdout)
@@ -291,7 +348,7 @@ def _peer(python, dx, steps, threads):
     wall = float(m.group(1))
     return {"dx": dx, "threads": threads, "fluid": info["fluid"], "boundary": info["boundary"], "particles": n,
             "steps": info["steps"], "wall_s": wall, "particle_steps_per_s": info["steps"] * n / wall,
-            "sim_time_s": info["t"]}
+            "sim_time_s": info["t"], "sim_s_per_wall_s": info["t"] / wall, "c0": info.get("c0")}
 
 
 def _peer_available(python):
@@ -327,27 +384,38 @@ def run_bench(out, quick, peer_python):
         print(f"flowing state {spec[0]}D at dx = {spec[1]} ...", flush=True)
         _run_child(["prepare", "--case", json.dumps([*spec, str(out)])])
     for spec in specs:
-        print(f"case {spec[0]}D dx = {spec[1] / spec[2]:.5g} ...", flush=True)
-        c = _run_child(["case", "--case", json.dumps([*spec, str(out), quick])])
-        c["bytes_per_particle_step"] = streamed_bytes_per_particle_step(c)
-        result["cases"].append(c)
-        _print_case(c)
+        for profile in PROFILES:
+            print(f"case {spec[0]}D dx = {spec[1] / spec[2]:.5g}, profile {profile} ...", flush=True)
+            c = _run_child(["case", "--case", json.dumps([*spec, str(out), quick, profile])])
+            c["bytes_per_particle_step"] = streamed_bytes_per_particle_step(c)
+            result["cases"].append(c)
+            _print_case(c)
+    cost_spec = (2, QUICK[1][1], 2) if quick else (2, FULL[1][1], 2)
+    print(f"scheme cost at 2D dx = {cost_spec[1] / cost_spec[2]:.5g} ...", flush=True)
+    result["scheme_cost"] = _run_child(["scheme_cost", "--case", json.dumps([*cost_spec, str(out), quick])])
     why_not = _peer_available(peer_python)
     if why_not:
         result["peer"] = {"skipped": why_not}
         print(f"PySPH peer: {why_not}", flush=True)
     else:
         runs = []
-        for c in [c for c in result["cases"] if c["dim"] == 2 and c["k"] in ((2,) if quick else (2, 4))]:
-            steps = max(10, int(PARTICLE_STEPS[2] * (0.05 if quick else 0.5) / c["particles"]))
+        c0 = _scene_c0()
+        for dx in sorted({c["dx"] for c in result["cases"] if c["dim"] == 2 and c["k"] in ((2,) if quick else (2, 4))}):
+            ours = [c for c in result["cases"] if c["dim"] == 2 and c["dx"] == dx]
+            steps = max(10, int(PARTICLE_STEPS[2] * (0.05 if quick else 0.5) / ours[0]["particles"]))
             for threads in (2, 1):
-                print(f"PySPH dx = {c['dx']:.5g}, {threads} thread(s) ...", flush=True)
-                pr = _peer(peer_python, c["dx"], steps, threads)
-                pr["ours_particles"] = c["particles"]
-                pr["ours_particle_steps_per_s"] = c[f"threads_{threads}"]["particle_steps_per_s"]
-                pr["ratio_ours_over_pysph"] = pr["ours_particle_steps_per_s"] / pr["particle_steps_per_s"]
+                print(f"PySPH dx = {dx:.5g}, {threads} thread(s) ...", flush=True)
+                pr = _peer(peer_python, dx, steps, threads, c0)
+                pr["ours"] = {}
+                for c in ours:
+                    t = c[f"threads_{threads}"]
+                    pr["ours"][c["profile"]] = {
+                        "particles": c["particles"], "particle_steps_per_s": t["particle_steps_per_s"],
+                        "sim_s_per_wall_s": t["sim_s_per_wall_s"],
+                        "ratio_particle_steps": t["particle_steps_per_s"] / pr["particle_steps_per_s"],
+                        "ratio_sim_time": t["sim_s_per_wall_s"] / pr["sim_s_per_wall_s"]}
                 runs.append(pr)
-        result["peer"] = {"code": "PySPH " + _peer_version(peer_python), "runs": runs}
+        result["peer"] = {"code": "PySPH " + _peer_version(peer_python), "c0": c0, "runs": runs}
     result["load_after"] = _load()
     (out / "bench.json").write_text(json.dumps(result, indent=2))
     (out / "bench.md").write_text(markdown(result))
@@ -362,7 +430,8 @@ def _peer_version(python):
 
 def _print_case(c):
     t2, t1 = c["threads_2"], c["threads_1"]
-    print(f"  {c['particles']} particles ({c['fluid']} fluid): {t2['particle_steps_per_s'] / 1e6:.2f} M "
+    print(f"  {c['profile']}: {c['particles']} particles ({c['fluid']} fluid): "
+          f"{t2['particle_steps_per_s'] / 1e6:.2f} M "
           f"particle-steps/s on 2 threads, {t1['particle_steps_per_s'] / 1e6:.2f} M on 1 "
           f"({c['speedup_2_over_1']:.2f}x); {c['peak_rss_bytes'] / c['particles']:.0f} B/particle peak RSS",
           flush=True)
@@ -374,19 +443,21 @@ def markdown(r):
              f"({r['machine']['cpus']} CPUs, Numba {r['machine']['numba']}).", "",
              f"Memory bandwidth (fused Numba triad, 24 B/element): {r['bandwidth']['triad_gb_s_1_threads']:.1f} GB/s "
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
-             "| case | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
-             "pairs/particle (listed, <2h; each pair once) | M pair interactions/s 2T | rebuilds | "
+             "| case | profile | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
+             "simulated s per wall s 2T | pairs/particle (listed, within the support; each pair once) | "
+             "M pair interactions/s 2T | rebuilds | "
              "ns/particle-step 2T | B/particle-step (model) | share of bandwidth | "
              "peak RSS B/particle (above imports) | 1T CPU/wall | M particle-steps per CPU-s 1T |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+             " --- |"]
     for c in r["cases"]:
         t2, t1 = c["threads_2"], c["threads_1"]
         bps = c["bytes_per_particle_step"]
         lines.append(
-            f"| {c['dim']}D dx={c['dx']:.4g} | {c['particles']} ({c['fluid']}) | {t2['steps']} | {t2['wall_s']:.2f} | "
-            f"{t2['particle_steps_per_s'] / 1e6:.2f} | {t1['particle_steps_per_s'] / 1e6:.2f} | "
-            f"{c['speedup_2_over_1']:.2f} | {t2['pairs_listed_per_particle']:.1f}, "
-            f"{t2['pairs_within_2h_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
+            f"| {c['dim']}D dx={c['dx']:.4g} | {c['profile']} | {c['particles']} ({c['fluid']}) | {t2['steps']} | "
+            f"{t2['wall_s']:.2f} | {t2['particle_steps_per_s'] / 1e6:.2f} | {t1['particle_steps_per_s'] / 1e6:.2f} | "
+            f"{c['speedup_2_over_1']:.2f} | {t2['sim_s_per_wall_s']:.4f} | {t2['pairs_listed_per_particle']:.1f}, "
+            f"{t2['pairs_within_support_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
             f"{t2['neighbour_builds']} | {1e9 / t2['particle_steps_per_s']:.0f} | {bps:.0f} | "
             f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} "
             f"({(c['peak_rss_bytes'] - c['rss_before_particles_bytes']) / c['particles']:.0f}) | "
@@ -395,21 +466,35 @@ def markdown(r):
     for d, s in r["startup"].items():
         cold, warm = s["cold"]["spawn_to_stepping_s"], s["warm"]["spawn_to_stepping_s"]
         lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
+    sc = r["scheme_cost"]
+    base = {v["label"]: v for v in sc["variants"]}
+    lines += ["", f"What the kernel and delta-SPH cost (2D dx = {sc['dx']:.4g}, {sc['particles']} particles, Verlet, "
+                  "2 threads, timed in turns, best of 3):", "",
+              "| variant | ms per rate evaluation | ms per step | per step against the same kernel without delta-SPH |",
+              "| --- | --- | --- | --- |"]
+    for v in sc["variants"]:
+        ref = base[v["label"].split(" + ")[0]]
+        lines.append(f"| {v['label']} | {1e3 * v['rates_s']:.2f} | {1e3 * v['step_s']:.2f} | "
+                     f"{v['step_s'] / ref['step_s'] - 1:+.1%} |")
     lines.append("")
     p = r["peer"]
     if p is None or "skipped" in p:
         lines.append(f"PySPH peer: not run ({p['skipped'] if p else 'not requested'}).")
     else:
-        lines += [f"Side by side, same run: {p['code']}, its dam_break_2d example (WCSPH, PEC integrator: one "
-                  "rate evaluation per step; ours evaluates twice), h and m from dx, started from its lattice.", "",
-                  "| dx | threads | PySPH particles | PySPH M particle-steps/s | ours particles | "
-                  "ours M particle-steps/s | "
-                  "ours / PySPH |", "| --- | --- | --- | --- | --- | --- | --- |"]
+        lines += [f"Side by side, same run: {p['code']}, its dam_break_2d example (WCSPH, Wendland quintic, PEC "
+                  f"integrator: one rate evaluation per step, adaptive dt from 0.125 h/c0), h and m from dx, c0 = "
+                  f"{p['c0']:.4g} m/s as ours, started from its lattice; ours from the flowing state.", "",
+                  "| dx | threads | PySPH particles | PySPH M particle-steps/s | PySPH simulated s per wall s | "
+                  "ours: profile | particles | M particle-steps/s | simulated s per wall s | "
+                  "ours / PySPH, particle-steps | ours / PySPH, simulated time |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         for q in p["runs"]:
-            lines.append(f"| {q['dx']:.4g} | {q['threads']} | {q['particles']} | "
-                         f"{q['particle_steps_per_s'] / 1e6:.2f} | "
-                         f"{q['ours_particles']} | {q['ours_particle_steps_per_s'] / 1e6:.2f} | "
-                         f"{q['ratio_ours_over_pysph']:.2f} |")
+            for prof, o in q["ours"].items():
+                lines.append(f"| {q['dx']:.4g} | {q['threads']} | {q['particles']} | "
+                             f"{q['particle_steps_per_s'] / 1e6:.2f} | {q['sim_s_per_wall_s']:.4f} | {prof} | "
+                             f"{o['particles']} | {o['particle_steps_per_s'] / 1e6:.2f} | "
+                             f"{o['sim_s_per_wall_s']:.4f} | "
+                             f"{o['ratio_particle_steps']:.2f} | {o['ratio_sim_time']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -421,7 +506,9 @@ def child_main(kind, case):
     spec = json.loads(case)
     if kind == "prepare":
         return child_prepare(tuple(spec[:3]), spec[3])
-    return child_case(tuple(spec[:3]), spec[3], spec[4])
+    if kind == "scheme_cost":
+        return child_scheme_cost(tuple(spec[:3]), spec[3], spec[4])
+    return child_case(tuple(spec[:3]), spec[3], spec[4], spec[5])
 
 
 def main(args):

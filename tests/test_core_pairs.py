@@ -239,7 +239,7 @@ def test_integrator_step_matches_its_equations(integrator):
             vh[fl] += 0.5 * dt * a_last[fl]
             a, dr, xs = rates(xh, vh, rh)
             v[fl] = v0[fl] + dt * a[fl]
-            x[fl] = xh[fl] + 0.5 * dt * (v[fl] + xs[fl] - vh[fl])
+            x[fl] = xh[fl] + 0.5 * dt * (v[fl] + 2.0 * (xs[fl] - vh[fl]) - corr[fl])
             rho = r0 + dt * dr
         got_x, got_v, got_r = _by_pid(s, s.p.pos, s.p.vel, s.p.rho)
         assert np.array_equal(np.sort(s.p.pid[:s.n_fluid]), fluid_pid)

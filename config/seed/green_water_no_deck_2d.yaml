@@ -11,12 +11,10 @@ description: >
 dimensions: 2
 resolution:
   dx: 0.035
-  h_over_dx: 1.3
   boundary_dx: 0.0069
   boundary_h_over_dx: 1.3
 physics:
   alpha: 0.05
-  xsph_eps: 0.5
   c0_factor: 10.0
 time:
   t_end: 12.0

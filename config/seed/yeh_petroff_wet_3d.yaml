@@ -20,7 +20,6 @@ resolution:
   h_over_dx: 1.471
 physics:
   alpha: 0.01
-  xsph_eps: 0.5
 time:
   t_end: 1.5
   cfl: 0.2

@@ -6,7 +6,6 @@ description: >
 dimensions: 2
 resolution:
   dx: 0.02
-  h_over_dx: 1.3
 physics:
   alpha: 0.05
 time:

@@ -6,7 +6,6 @@ description: >
 dimensions: 3
 resolution:
   dx: 0.01
-  h_over_dx: 1.3
 physics:
   alpha: 0.05
   reference_depth: 0.15

@@ -135,8 +135,10 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, a
 def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, xsph, acc, drho, pos_built,
                           bounds):
     """Second half of the position-Verlet step, from the rates at t^{n+1/2}: v^{n+1} = v^n + dt a,
-    rho^{n+1} = rho^n + dt D, x^{n+1} = x^{n+1/2} + dt/2 (v^{n+1} + XSPH correction); corr keeps the
-    correction (XSPH velocity minus the velocity it was evaluated with) for the next drift."""
+    rho^{n+1} = rho^n + dt D, x^{n+1} = x^{n+1/2} + dt/2 v^{n+1} + dt/2 (2 k - k_old), with k the XSPH
+    correction now (XSPH velocity minus the velocity it was evaluated with) and k_old the one the first
+    drift used: x^{n+1} - x^n then holds dt k, the correction at the half step (midpoint rule; with
+    k_old alone the step would be first order). corr keeps k for the next drift."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -149,10 +151,10 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, co
             d2 = 0.0
             for d in range(dim):
                 k = xsph[i, d] - vel[i, d]
-                corr[i, d] = k
                 v = vel_n[i, d] + dt * acc[i, d]
                 vel[i, d] = v
-                x = pos[i, d] + half * (v + k)
+                x = pos[i, d] + half * (v + 2.0 * k - corr[i, d])
+                corr[i, d] = k
                 pos[i, d] = x
                 e = x - pos_built[i, d]
                 d2 += e * e

@@ -256,6 +256,15 @@ class Solver:
         m = self.p.mass[:self.n_fluid]
         return float(0.5 * np.sum(m * np.sum(vel * vel, axis=1))), float(self.setup.g * np.sum(m * pos[:, -1]))
 
+    def elastic_energy(self):
+        """Internal energy of the weakly compressible fluid, sum m e(rho) with de = P/rho^2 drho and the
+        Tait P of eq. 14: e = B [(rho^(g-1) - rho0^(g-1)) / ((g-1) rho0^g) + 1/rho - 1/rho0] (J, or J/m)."""
+        s = self.setup
+        rho = self.p.rho[:self.n_fluid]
+        g1 = s.gamma - 1.0
+        e = s.b * ((rho ** g1 - s.rho0 ** g1) / (g1 * s.rho0 ** s.gamma) + 1.0 / rho - 1.0 / s.rho0)
+        return float(np.sum(self.p.mass[:self.n_fluid] * e))
+
     def pressures(self):
         """Pressure of every active particle by eq. 14 (refreshed from the current density)."""
         s = self.setup

@@ -1,22 +1,29 @@
 """Scheme profiles (`physics.profile`): the defaults of the scheme fields a scene leaves null.
 
-- `seed`: the paper's scheme (SPHysics; Gomez-Gesteira, Dalrymple, Crespo et al.): cubic spline,
-  no density diffusion, Monaghan's predictor-corrector.
-- `modern`: Wendland C2, delta-SPH after Fourtakas et al. (2019) with delta = 0.1, and the Verlet
-  integrator (one rate evaluation per step), as DualSPHysics runs by default.
+- `seed`: the paper's scheme (SPHysics; Gomez-Gesteira, Dalrymple, Crespo et al.): cubic spline with
+  h = 1.3 dx, no density diffusion, XSPH with eps = 0.5, Monaghan's predictor-corrector.
+- `modern`: Wendland C2 with h = sqrt(2) dx (DualSPHysics' 2D default; at 1.3 dx this kernel let still
+  water reach 5 % of sqrt(g H) in 10 s, at sqrt(2) dx 0.9 %), delta-SPH after Fourtakas et al. (2019)
+  with delta = 0.1, no XSPH (as DualSPHysics), and the symplectic (position Verlet) integrator: one
+  rate evaluation per step like Verlet, but second order in dt where Verlet's periodic first-order
+  step makes it first order (tests/test_integrators.py; the measurements in docs/validation.md).
 
 A field set in the scene (or by an override) wins over its profile.
 """
 
 PROFILES = {
     "seed": {("resolution", "kernel"): "cubic_spline",
+             ("resolution", "h_over_dx"): 1.3,
              ("physics", "density_diffusion"): 0.0,
              ("physics", "diffusion_variant"): "molteni",
+             ("physics", "xsph_eps"): 0.5,
              ("time", "integrator"): "predictor_corrector"},
     "modern": {("resolution", "kernel"): "wendland_c2",
+               ("resolution", "h_over_dx"): 1.414,
                ("physics", "density_diffusion"): 0.1,
                ("physics", "diffusion_variant"): "fourtakas",
-               ("time", "integrator"): "verlet"},
+               ("physics", "xsph_eps"): 0.0,
+               ("time", "integrator"): "symplectic"},
 }
 PROFILE_NAMES = tuple(PROFILES)
 

@@ -67,7 +67,7 @@ SCHEMA = {
     "domain": {"min": Vec(None), "max": Vec(None)},
     "resolution": {
         "dx": F(float, lo=0.0, lo_open=True, hi=10.0),
-        "h_over_dx": F(float, 1.3, lo=0.5, hi=3.0),
+        "h_over_dx": F(float, None, lo=0.5, hi=3.0, nullable=True),  # null: the profile's
         "boundary_dx": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
         "boundary_h_over_dx": F(float, None, lo=0.5, hi=3.0, nullable=True),
         "boundary_layers": F(int, 2, lo=1, hi=4),
@@ -82,7 +82,7 @@ SCHEMA = {
         "reference_depth": F(float, None, lo=0.0, lo_open=True, nullable=True),
         "gamma": F(float, 7.0, lo=1.0, hi=10.0),
         "alpha": F(float, 0.01, lo=0.0, hi=2.0),
-        "xsph_eps": F(float, 0.5, lo=0.0, hi=1.0),
+        "xsph_eps": F(float, None, lo=0.0, hi=1.0, nullable=True),  # null: the profile's
         "density": F(str, "continuity", choices=("continuity", "summation")),
         "tensile_correction": F(bool, False),
         "density_diffusion": F(float, None, lo=0.0, hi=1.0, nullable=True),  # null: the profile's

@@ -10,10 +10,8 @@ description: >
 dimensions: 2
 resolution:
   dx: 0.02
-  h_over_dx: 1.3
 physics:
   alpha: 0.01          # the seed's 3D value: at 0.05 the artificial viscosity (nu ~ alpha h c0 / 8)
-  xsph_eps: 0.5        # damps the waves by a further 10-15 % before the first gauge
 time:
   t_end: 6.0
   cfl: 0.2
