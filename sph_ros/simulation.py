@@ -21,15 +21,18 @@ from .scene.geometry import build_setup
 
 class Simulation:
     def __init__(self, scene, out_dir, publish=None, sample_every=None, particles_every=None,
-                 rerun_connect=None, rerun_serve=False, extra_topics=()):
+                 rerun_connect=None, rerun_serve=False, topics=None):
+        """topics: the scene's io.topics.SceneTopics (the node's namespace and frames); default: the
+        root namespace of a headless run."""
         self.scene = scene
         self.out_dir = Path(out_dir)
         self.setup = build_setup(scene)
         self.solver = Solver(self.setup)
         self.measure = Measurements(scene, self.solver)
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        self.outputs = Outputs(scene, self.out_dir, rerun_connect=rerun_connect, rerun_serve=rerun_serve,
-                               extra_topics=extra_topics)
+        self.topics = topics or tp.SceneTopics(scene)
+        self.outputs = Outputs(scene, self.out_dir, self.topics, rerun_connect=rerun_connect,
+                               rerun_serve=rerun_serve)
         self.publish = publish
         o = scene["output"]
         self.sample_every = sample_every or o["sample_every"]
@@ -37,6 +40,7 @@ class Simulation:
         self.include_boundary = o["include_boundary"]
         self.records = []
         self._reset_clock()
+        self._send("scene", 0.0, scene)  # the set-up and the static transforms, once
         self.emit()
 
     def _reset_clock(self):
@@ -88,26 +92,23 @@ class Simulation:
             self.next_particles += self.particles_every * max(
                 1, math.floor((t - self.next_particles) / self.particles_every) + 1)
 
-    def _publish(self, topic, cdr):
-        """Hand a message to the node (no-op headless); the outputs log it separately."""
-        if self.publish:
-            self.publish(topic, cdr)
+    def _send(self, source, t, data):
+        """Build the messages of every topic made from `source` (see io.topics), hand each to the node
+        (no-op headless), log and mirror it."""
+        for name, cdr in self.topics.messages(source, t, data):
+            if self.publish:
+                self.publish(name, cdr)
+            self.outputs.write(name, t, cdr)
 
     def sample(self):
         rec = self.measure.sample()
         self.max_density_error = max(self.max_density_error, self.solver.density_error())
         self.records.append(rec)
-        messages = tp.record_messages(rec)
-        for topic, cdr in messages:
-            self._publish(topic, cdr)
-        self.outputs.sample(rec, messages)
+        self._send("record", rec["t"], rec)
+        self.outputs.sample(rec)
 
     def particles(self):
-        t = self.solver.t
-        fields = tp.cloud_fields(self.solver, self.include_boundary)
-        cdr = tp.cloud_message(t, fields)
-        self._publish(tp.PARTICLES, cdr)
-        self.outputs.particles(t, fields, cdr)
+        self._send("cloud", self.solver.t, tp.cloud_fields(self.solver, self.include_boundary))
 
     def stats(self):
         s = self.solver
@@ -121,11 +122,7 @@ class Simulation:
                 "max_density_error": s.density_error()}
 
     def diagnostics(self):
-        t = self.solver.t
-        stats = self.stats()
-        cdr = tp.diagnostics_message(t, stats)
-        self._publish(tp.DIAGNOSTICS, cdr)
-        self.outputs.diagnostics(t, stats, cdr)
+        self._send("stats", self.solver.t, self.stats())
 
     def summary(self):
         s = self.solver

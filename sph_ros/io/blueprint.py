@@ -1,4 +1,5 @@
-"""Default Rerun layout: particles in 3D, one time-series view per series root."""
+"""Default Rerun layout: particles and the scene in 3D, one time-series view per series root (the
+registry's, sph_ros.io.topics.SERIES_ROOTS)."""
 
 from __future__ import annotations
 
@@ -6,11 +7,8 @@ from typing import Sequence
 
 import rerun.blueprint as rrb
 
-#: Entity roots logged as time series (``RerunLog.scalar(t, "gauges/g1", h)``).
-SERIES_ROOTS = ("gauges", "probes", "forces", "wavemaker")
 
-
-def blueprint(series_roots: Sequence[str] = SERIES_ROOTS) -> rrb.Blueprint:
+def blueprint(series_roots: Sequence[str]) -> rrb.Blueprint:
     """3D view of everything but the series roots, beside a column of time-series views."""
     spatial = rrb.Spatial3DView(name="particles", origin="/",
                                 contents=["+ /**", *[f"- /{r}/**" for r in series_roots]])

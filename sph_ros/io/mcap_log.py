@@ -11,7 +11,7 @@ from typing import Any, Iterator, Mapping, NamedTuple
 
 import yaml
 from mcap.exceptions import EndOfFile
-from mcap.records import Channel, Message, Schema
+from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
 from mcap.writer import CompressionType, Writer
@@ -27,6 +27,8 @@ DEFAULT_QOS = {
 }
 _COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
 _MAGIC = b"\x89MCAP0\r\n"
+#: MCAP metadata record (written first) holding the log time of t = 0, in ns since the epoch.
+TIME_ORIGIN = "sph_ros_time_origin"
 
 
 class _NoAliasDumper(yaml.SafeDumper):
@@ -41,7 +43,7 @@ def _dump(obj: Any) -> str:
 class LoggedMessage(NamedTuple):
     topic: str
     type_name: str
-    log_time: int  # ns
+    log_time: int  # ns since the log's time origin (for an sph_ros log: simulated time)
     data: bytes
 
 
@@ -64,10 +66,14 @@ class _FlushingFile:
 
 
 class Rosbag2Log:
-    """Writes ``folder/metadata.yaml`` and ``folder/<name>_0.mcap`` (profile ros2, cdr)."""
+    """Writes ``folder/metadata.yaml`` and ``folder/<name>_0.mcap`` (profile ros2, cdr).
+
+    A message written at time ``t`` gets the log time ``time_origin_ns + t``: with the wall-clock time
+    the run started as origin, ``ros2 bag info`` shows a date, not 1970. The origin is the file's
+    first record, so that ``read_messages`` gives times from it even for a bag cut off by a kill."""
 
     def __init__(self, folder: str | os.PathLike, *, name: str | None = None,
-                 chunk_size: int = 1 << 20, compression: str = "zstd"):
+                 chunk_size: int = 1 << 20, compression: str = "zstd", time_origin_ns: int = 0):
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.path = self.folder / f"{name or self.folder.name}_0.mcap"
@@ -77,6 +83,8 @@ class Rosbag2Log:
         self._file = _FlushingFile(self.path)
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
         self._writer.start(profile=Profile.ROS2, library="sph_ros")
+        self.time_origin_ns = int(time_origin_ns)
+        self._writer.add_metadata(TIME_ORIGIN, {"ns": str(self.time_origin_ns)})
         self._topics: dict[str, dict[str, Any]] = {}  # topic -> {type, qos, channel, count}
         self._schemas: dict[str, int] = {}
         self._t_min: int | None = None
@@ -101,8 +109,9 @@ class Rosbag2Log:
             self._topics[topic] = {"type": type_name, "qos": profile, "channel": channel, "count": 0}
 
     def write(self, topic: str, t: float, cdr: bytes) -> None:
-        """Log CDR bytes at simulated time ``t`` >= 0 seconds (log and publish time); ``t`` must not decrease."""
-        self._write_ns(topic, round(t * 1e9), cdr)
+        """Log CDR bytes at simulated time ``t`` >= 0 seconds (log and publish time: origin + t); ``t``
+        must not decrease."""
+        self._write_ns(topic, self.time_origin_ns + round(t * 1e9), cdr)
 
     def _write_ns(self, topic: str, ns: int, cdr: bytes) -> None:
         with self._lock:
@@ -205,21 +214,33 @@ class _Prefix:
         return self._f.read(left if n < 0 else min(n, left))
 
 
-def _records(folder: str | os.PathLike) -> Iterator[Schema | Channel | Message]:
-    """Schema, channel and message records of the complete part of a (possibly truncated) bag."""
+def _records(folder: str | os.PathLike) -> Iterator[Schema | Channel | Message | Metadata]:
+    """Schema, channel, message and metadata records of the complete part of a (possibly truncated) bag."""
     path = _mcap_file(folder)
     with open(path, "rb") as f:
         end = _whole_records_end(f, path.stat().st_size)
         try:
             for rec in StreamReader(_Prefix(f, end), validate_crcs=True).records:
-                if isinstance(rec, (Schema, Channel, Message)):
+                if isinstance(rec, (Schema, Channel, Message, Metadata)):
                     yield rec
         except EndOfFile:
             pass
 
 
+def time_origin(folder: str | os.PathLike) -> int:
+    """The log time of t = 0 (ns since the epoch); 0 for a bag written without one."""
+    for rec in _records(folder):
+        if isinstance(rec, Metadata) and rec.name == TIME_ORIGIN:
+            return int(rec.metadata["ns"])
+        if isinstance(rec, Message):
+            break
+    return 0
+
+
 def read_messages(folder: str | os.PathLike) -> Iterator[LoggedMessage]:
-    """All messages of the bag in file order, up to the last complete chunk if it was cut off."""
+    """All messages of the bag in file order, up to the last complete chunk if it was cut off; log
+    times count from the bag's time origin."""
+    origin = time_origin(folder)
     schemas: dict[int, str] = {}
     channels: dict[int, tuple[str, str]] = {}
     for rec in _records(folder):
@@ -227,8 +248,8 @@ def read_messages(folder: str | os.PathLike) -> Iterator[LoggedMessage]:
             schemas[rec.id] = rec.name
         elif isinstance(rec, Channel):
             channels[rec.id] = (rec.topic, schemas[rec.schema_id])
-        else:
-            yield LoggedMessage(*channels[rec.channel_id], rec.log_time, rec.data)
+        elif isinstance(rec, Message):
+            yield LoggedMessage(*channels[rec.channel_id], rec.log_time - origin, rec.data)
 
 
 def recover(folder: str | os.PathLike) -> int:
@@ -239,7 +260,7 @@ def recover(folder: str | os.PathLike) -> int:
     schemas: dict[int, str] = {}
     channels: dict[int, str] = {}
     count = 0
-    with Rosbag2Log(tmp, name=src.stem.removesuffix("_0")) as log:
+    with Rosbag2Log(tmp, name=src.stem.removesuffix("_0"), time_origin_ns=time_origin(folder)) as log:
         for rec in _records(folder):
             if isinstance(rec, Schema):
                 schemas[rec.id] = rec.name
@@ -247,7 +268,7 @@ def recover(folder: str | os.PathLike) -> int:
                 qos = yaml.safe_load(rec.metadata.get("offered_qos_profiles", "")) or [{}]
                 log.add_topic(rec.topic, schemas[rec.schema_id], qos[0])
                 channels[rec.id] = rec.topic
-            else:
+            elif isinstance(rec, Message):
                 log._write_ns(channels[rec.channel_id], rec.log_time, rec.data)
                 count += 1
     os.replace(log.path, src)

@@ -21,7 +21,13 @@ TYPES = {
     "joint_state": "sensor_msgs/msg/JointState",
     "float64": "std_msgs/msg/Float64",
     "diagnostic_array": "diagnostic_msgs/msg/DiagnosticArray",
+    "fluid_pressure": "sensor_msgs/msg/FluidPressure",
+    "marker_array": "visualization_msgs/msg/MarkerArray",
+    "tf_message": "tf2_msgs/msg/TFMessage",
 }
+
+#: Marker kinds used by marker_array (visualization_msgs/Marker constants).
+MARKER = {"CUBE": 1, "SPHERE": 2, "LINE_LIST": 5, "SPHERE_LIST": 7, "TRIANGLE_LIST": 11}
 
 #: Standard particle-cloud fields and their dtypes (other fields keep their own dtype).
 CLOUD_DTYPES = {
@@ -45,6 +51,30 @@ def msgdef(type_name: str) -> str:
 def type_hash(type_name: str) -> str:
     """RIHS01 type description hash, as in rosbag2 metadata."""
     return STORE.hash_rihs01(type_name)
+
+
+_ZERO = {"bool": False, "string": ""}
+
+
+def _default(desc: tuple) -> Any:
+    """The zero value of a field (as rclpy's message constructors give it)."""
+    kind, arg = desc
+    if kind == 1:  # base type
+        return _ZERO.get(arg[0], 0.0 if arg[0].startswith("float") else 0)
+    if kind == 2:  # nested message
+        return new(arg)
+    inner, n = arg  # a fixed-size array (n) or a sequence (n = 0): numbers as numpy arrays
+    if inner[0] == 1 and inner[1][0] != "string":
+        return np.zeros(n, dtype=np.dtype(inner[1][0].replace("byte", "uint8").replace("char", "uint8")))
+    return [_default(inner) for _ in range(n)]
+
+
+def new(type_name: str, **fields: Any) -> Any:
+    """A rosbags message of ``type_name`` with the given fields and every other field zero."""
+    for name, desc in STORE.fielddefs[type_name][1]:
+        if name not in fields:
+            fields[name] = _default(desc)
+    return _T[type_name](**fields)
 
 
 def _ser(msg: Any) -> bytes:
@@ -144,3 +174,39 @@ def diagnostic_array(t: float, statuses: Iterable[tuple[str, int, str, Mapping[s
         values=[kv(key=str(k), value=str(v)) for k, v in values.items()],
     ) for name, level, message, values in statuses]
     return _ser(_T[TYPES["diagnostic_array"]](header=_header(t, ""), status=st))
+
+
+def fluid_pressure(t: float, frame: str, pascal: float) -> bytes:
+    """sensor_msgs/FluidPressure (variance 0: unknown)."""
+    return _ser(_T[TYPES["fluid_pressure"]](header=_header(t, frame), fluid_pressure=float(pascal), variance=0.0))
+
+
+def _point(xyz: Sequence[float]) -> Any:
+    return _T["geometry_msgs/msg/Point"](x=float(xyz[0]), y=float(xyz[1]), z=float(xyz[2]))
+
+
+def marker_array(t: float, frame: str, markers: Iterable[Mapping[str, Any]]) -> bytes:
+    """visualization_msgs/MarkerArray of markers added for good (lifetime 0). Each marker is a dict:
+    ns, id, kind (a key of MARKER), rgba (0-1), and either centre + size (CUBE, SPHERE) or points
+    (LINE_LIST pairs, SPHERE_LIST centres with size their diameter, TRIANGLE_LIST triples)."""
+    out = []
+    for mk in markers:
+        centre = mk.get("centre", (0.0, 0.0, 0.0))
+        pose = new("geometry_msgs/msg/Pose", position=_point(centre),
+                   orientation=_T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0))
+        r, g, b, a = (float(c) for c in mk["rgba"])
+        out.append(new("visualization_msgs/msg/Marker", header=_header(t, frame), ns=mk["ns"], id=int(mk["id"]),
+                       type=MARKER[mk["kind"]], pose=pose, scale=_vec(mk["size"]),
+                       color=_T["std_msgs/msg/ColorRGBA"](r=r, g=g, b=b, a=a),
+                       points=[_point(p) for p in mk.get("points", ())]))
+    return _ser(_T[TYPES["marker_array"]](markers=out))
+
+
+def tf_message(t: float, transforms: Iterable[tuple[str, str, Sequence[float]]]) -> bytes:
+    """tf2_msgs/TFMessage of (parent frame, child frame, translation) with no rotation."""
+    q = _T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)
+    return _ser(_T[TYPES["tf_message"]](transforms=[
+        _T["geometry_msgs/msg/TransformStamped"](
+            header=_header(t, parent), child_frame_id=child,
+            transform=_T["geometry_msgs/msg/Transform"](translation=_vec(xyz), rotation=q))
+        for parent, child, xyz in transforms]))

@@ -1,24 +1,27 @@
 """Everything a run writes, behind one interface used by the headless run and the node:
-the rosbag2/MCAP log of every topic, the Rerun mirror, and a CSV of the measurements."""
+the rosbag2/MCAP log of every logged topic, the Rerun mirror, and a CSV of the measurements. Which
+topic is logged and how it is mirrored comes from the topic registry (sph_ros.io.topics)."""
 import csv
+import time
 
-import numpy as np
-
-from . import topics as tp
+from . import messages as msg
 from .mcap_log import Rosbag2Log
 
 
 class Outputs:
-    def __init__(self, scene, out_dir, rerun_path=None, rerun_connect=None, rerun_serve=False, extra_topics=()):
+    def __init__(self, scene, out_dir, topics, rerun_path=None, rerun_connect=None, rerun_serve=False):
+        """topics: the scene's sph_ros.io.topics.SceneTopics."""
         self.scene = scene
         self.out_dir = out_dir
+        self.topics = topics
         o = scene["output"]
         self.log = None
         self.rerun = None
         if o["mcap"]:
-            self.log = Rosbag2Log(out_dir / "log")
-            for topic, typ in tp.published_topics(scene) + list(extra_topics):
-                self.log.add_topic(topic, typ, tp.QOS.get(topic))
+            # log time = the wall-clock time the run started + simulated time: tools show the date
+            self.log = Rosbag2Log(out_dir / "log", time_origin_ns=time.time_ns())
+            for name, topic in topics.logged():
+                self.log.add_topic(name, topic.type, topic.qos_profile)
         if o["rerun"] or rerun_connect or rerun_serve:
             from .rerun_log import RerunLog  # imported only when a recording is asked for
             self.rerun = RerunLog(path=rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None),
@@ -26,41 +29,21 @@ class Outputs:
         self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
         self._csv = None
 
-    def write(self, topic, t, cdr):
-        """Log one message already serialised (the node calls this for what it publishes)."""
-        if self.log:
-            self.log.write(topic, t, cdr)
+    def write(self, name, t, cdr):
+        """Log one message already serialised on its (resolved) topic, and mirror it to Rerun."""
+        topic, instance = self.topics.by_name[name]
+        if self.log and topic.logged:
+            self.log.write(name, t, cdr)
+        if self.rerun and topic.mirror:
+            topic.mirror(self.rerun, t, msg.decode(topic.type, cdr), instance)
 
-    def sample(self, rec, messages=None):
-        """Log a measurement record; `messages` are its CDR messages if the caller already built them."""
-        for topic, cdr in messages if messages is not None else tp.record_messages(rec):
-            self.write(topic, rec["t"], cdr)
+    def sample(self, rec):
+        """One row of measurements.csv."""
         row = flatten(rec)
         if self._csv is None:
             self._csv = csv.DictWriter(self._csv_file, fieldnames=list(row))
             self._csv.writeheader()
         self._csv.writerow(row)
-        if self.rerun:
-            t = rec["t"]
-            for name, (_, _, eta) in rec["gauges"].items():
-                self.rerun.scalar(t, f"gauges/{name}", eta)
-            for name, v in rec["probes"].items():
-                self.rerun.scalar(t, f"probes/{name}", list(map(float, v)))
-            for name, (force, moment) in rec["structures"].items():
-                self.rerun.scalar(t, f"forces/{name}/force", force.tolist())
-                self.rerun.scalar(t, f"forces/{name}/moment", moment.tolist())
-            for name, (x, u, f) in rec["wavemakers"].items():
-                self.rerun.scalar(t, f"wavemaker/{name}", [x, u, f])
-
-    def particles(self, t, fields, cdr=None):
-        self.write(tp.PARTICLES, t, cdr if cdr is not None else tp.cloud_message(t, fields))
-        if self.rerun:
-            pos = np.stack([fields["x"], fields["y"], fields["z"]], axis=1)
-            speed = np.sqrt(fields["vx"] ** 2 + fields["vy"] ** 2 + fields["vz"] ** 2)
-            self.rerun.particles(t, pos, speed, fields["pressure"], fields["kind"])
-
-    def diagnostics(self, t, stats, cdr=None):
-        self.write(tp.DIAGNOSTICS, t, cdr if cdr is not None else tp.diagnostics_message(t, stats))
 
     def close(self):
         """Close every file; safe to call twice, and on the way out of a failed run."""

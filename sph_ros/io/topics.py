@@ -1,70 +1,242 @@
-"""The ROS topics a scene needs, and its measurements and particles as CDR messages on them.
+"""The one registry of sph_ros topics, and the messages a scene puts on them.
 
-Shared by the headless run (which logs them) and the node (which publishes and logs them), so both
-produce the same log. Only what the scene declares has a topic.
+Each topic is declared once, in REGISTRY: its name (relative, so that a namespace or a remapping
+moves it; /clock, /diagnostics and /tf_static stay global as ROS expects), its message type, QoS,
+what it is built from and when, its live-rate parameter, its builder, whether it is logged, and how
+it is mirrored to Rerun. The node, the headless run, the log, the Rerun mirror, replay and the README
+table all read it: adding a topic means adding an entry here and its builder.
+
+`SceneTopics` applies the registry to one scene (only what the scene declares has a topic) under one
+namespace and set of frames.
 """
+import re
+from dataclasses import dataclass
+from typing import Callable
+
 import numpy as np
 
 from . import messages as msg
+from .frames import Frames, static_transforms
+from .scene_markers import scene_markers
 
-FRAME = "sph_world"
-CLOCK = "/clock"
-PARTICLES = "/sph/particles"
-JOINTS = "/sph/wavemaker/joint_states"
-DIAGNOSTICS = "/diagnostics"
-# QoS offered where it differs from the reliable default: the cloud is sensor data (REP 2003)
-QOS = {PARTICLES: {"reliability": "best_effort", "depth": 5}}
-
-
-def gauge_topic(name):
-    return f"/sph/gauges/{name}"
-
-
-def probe_topic(name):
-    return f"/sph/probes/{name}"
+#: QoS profiles by name, in rosbag2's offered_qos_profiles keys (the node builds rclpy profiles from them).
+QOS = {
+    "reliable": {"history": "keep_last", "depth": 10, "reliability": "reliable", "durability": "volatile"},
+    "sensor": {"history": "keep_last", "depth": 5, "reliability": "best_effort", "durability": "volatile"},
+    "latched": {"history": "keep_last", "depth": 1, "reliability": "reliable", "durability": "transient_local"},
+}
+#: When each source is published: measurement records at each sample, the cloud and the solver's
+#: statistics at each particle frame, the scene once at the start of an episode; commands are received.
+SCHEDULE = {"record": "sample", "cloud": "particles", "stats": "particles", "scene": "once", "command": "received"}
+P_ATM = 101_325.0  # Pa: FluidPressure is absolute; the solver's pressure is 0 at the free surface
 
 
-def wrench_topic(name):
-    return f"/sph/structures/{name}/wrench"
+def _one(scene):
+    return [None]
 
 
-def command_topic(name):
-    return f"/sph/wavemaker/{name}/command"
+def _named(*path):
+    def names(scene):
+        section = scene
+        for key in path:
+            section = section[key]
+        return [item["name"] for item in section]
+    return names
 
 
-def published_topics(scene):
-    """[(topic, ROS type)] of everything the solver publishes for this scene."""
-    m = scene["measurements"]
-    topics = [(CLOCK, msg.TYPES["clock"]), (PARTICLES, msg.TYPES["pointcloud2"]),
-              (DIAGNOSTICS, msg.TYPES["diagnostic_array"])]
-    topics += [(gauge_topic(g["name"]), msg.TYPES["point_stamped"]) for g in m["gauges"]]
-    topics += [(probe_topic(p["name"]), msg.TYPES["vector3_stamped"]) for p in m["probes"]]
-    topics += [(wrench_topic(s["name"]), msg.TYPES["wrench_stamped"]) for s in scene["structures"]]
-    if scene["wavemakers"]:
-        topics.append((JOINTS, msg.TYPES["joint_state"]))
-    return topics
+def _if_wavemakers(scene):
+    return [None] if scene["wavemakers"] else []
 
 
-def command_topics(scene):
-    """[(topic, ROS type)] the solver subscribes to (one per wavemaker)."""
-    return [(command_topic(w["name"]), msg.TYPES["float64"]) for w in scene["wavemakers"]]
+@dataclass(frozen=True)
+class Topic:
+    """One entry of the registry. `build(ctx, t, data, name) -> CDR bytes` (ctx: the SceneTopics) from
+    the data of its source; `mirror(rerun, t, decoded message, name)` logs it to Rerun under `series`."""
+    key: str
+    pattern: str  # "{name}" stands for the instance (gauge, probe, structure, wavemaker)
+    type: str
+    source: str  # a key of SCHEDULE
+    what: str
+    instances: Callable = _one
+    build: Callable | None = None
+    qos: str = "reliable"
+    rate: str | None = None  # live rate parameter rates.<rate>; None: every message
+    logged: bool = True
+    mirror: Callable | None = None
+    series: str | None = None  # Rerun time-series root the mirror writes under
+
+    @property
+    def subscribed(self):
+        return self.source == "command"
+
+    @property
+    def qos_profile(self):
+        return QOS[self.qos]
+
+    def name(self, instance=None):
+        """The unresolved name of one instance."""
+        return self.pattern.format(name=instance) if instance is not None else self.pattern
+
+    def regex(self):
+        """Matches this topic's resolved names under any namespace; group `name` is the instance."""
+        body = re.escape(self.pattern).replace(re.escape("{name}"), "(?P<name>[^/]+)")
+        return re.compile(("^" if self.pattern.startswith("/") else "^(?:/[^/]+)*/") + body + "$")
 
 
-def record_messages(rec):
-    """A measurement record (measure.Measurements.sample) as [(topic, cdr bytes)]."""
-    t = rec["t"]
-    out = [(CLOCK, msg.clock(t))]
-    for name, (x, y, eta) in rec["gauges"].items():
-        out.append((gauge_topic(name), msg.point_stamped(t, FRAME, x, y, eta)))
-    for name, v in rec["probes"].items():
-        out.append((probe_topic(name), msg.vector3_stamped(t, FRAME, *[float(c) for c in v])))
-    for name, (force, moment) in rec["structures"].items():
-        out.append((wrench_topic(name), msg.wrench_stamped(t, FRAME, force.tolist(), moment.tolist())))
-    if rec["wavemakers"]:
-        names = list(rec["wavemakers"])
-        x, u, f = zip(*rec["wavemakers"].values())
-        out.append((JOINTS, msg.joint_state(t, names, x, u, f)))
-    return out
+# --- builders ------------------------------------------------------------------------------------------
+def _gauge(ctx, t, rec, name):
+    x, y, eta = rec["gauges"][name]
+    return msg.point_stamped(t, ctx.frames.sim, x, y, ctx.still[name] + eta)
+
+
+def _probe(ctx, t, rec, name):
+    return msg.vector3_stamped(t, ctx.frames.sim, *[float(c) for c in rec["probes"][name]])
+
+
+def _pressure(ctx, t, rec, name):
+    return msg.fluid_pressure(t, ctx.frames.sim, rec["pressure_probes"][name] + P_ATM)
+
+
+def _wrench(ctx, t, rec, name):
+    force, moment = rec["structures"][name]
+    return msg.wrench_stamped(t, ctx.frames.structure(name), force.tolist(), moment.tolist())
+
+
+def _joints(ctx, t, rec, name):
+    names = list(rec["wavemakers"])
+    x, u, f = zip(*rec["wavemakers"].values())
+    return msg.joint_state(t, names, x, u, f)
+
+
+def _diagnostics(ctx, t, stats, name):
+    """stats: dict with status ('ok'|'warn'|'error'), message, and key -> value pairs."""
+    level = {"ok": 0, "warn": 1, "error": 2}[stats["status"]]
+    values = {k: (f"{v:.6g}" if isinstance(v, float) else str(v)) for k, v in stats.items()
+              if k not in ("status", "message")}
+    return msg.diagnostic_array(t, [(ctx.diagnostic_name, level, stats["message"], values)])
+
+
+# --- Rerun mirrors ---------------------------------------------------------------------------------------
+def _mirror_cloud(rr, t, d, name):
+    c = msg.cloud_points(d)
+    pos = np.stack([c["x"], c["y"], c["z"]], axis=1)
+    speed = np.sqrt(c["vx"].astype(float) ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
+    kinds = c["kind"] if "kind" in c.dtype.names else np.zeros(len(c), np.uint8)
+    rr.particles(t, pos, speed, c["pressure"], kinds)
+
+
+def _mirror_wrench(rr, t, d, name):
+    f, q = d.wrench.force, d.wrench.torque
+    rr.scalar(t, f"forces/{name}/force", [f.x, f.y, f.z])
+    rr.scalar(t, f"forces/{name}/moment", [q.x, q.y, q.z])
+
+
+def _mirror_joints(rr, t, d, name):
+    for i, joint in enumerate(d.name):
+        rr.scalar(t, f"wavemaker/{joint}", [d.position[i], d.velocity[i], d.effort[i]])
+
+
+REGISTRY = (
+    Topic("clock", "/clock", msg.TYPES["clock"], "record", "simulated time (global: one per ROS domain)",
+          build=lambda ctx, t, rec, name: msg.clock(t)),
+    Topic("particles", "sph/particles", msg.TYPES["pointcloud2"], "cloud",
+          "x, y, z, vx, vy, vz, pressure, density (float32), kind (uint8: 0 fluid) in `sph_world`",
+          build=lambda ctx, t, fields, name: msg.pointcloud2(t, ctx.frames.sim, fields), qos="sensor",
+          mirror=_mirror_cloud),
+    Topic("gauges", "sph/gauges/{name}", msg.TYPES["point_stamped"], "record",
+          "the free surface over the gauge in `sph_world`: x, y of the gauge, z = surface height "
+          "(the elevation above still water is `gauge.<name>.eta` in measurements.csv)",
+          _named("measurements", "gauges"), _gauge, rate="gauges", series="gauges",
+          mirror=lambda rr, t, d, name: rr.scalar(t, f"gauges/{name}", d.point.z)),
+    Topic("probes", "sph/probes/{name}", msg.TYPES["vector3_stamped"], "record",
+          "kernel-averaged fluid velocity (m/s) at the probe, in `sph_world`",
+          _named("measurements", "probes"), _probe, rate="probes", series="probes",
+          mirror=lambda rr, t, d, name: rr.scalar(t, f"probes/{name}", [d.vector.x, d.vector.y, d.vector.z])),
+    Topic("pressure", "sph/pressure/{name}", msg.TYPES["fluid_pressure"], "record",
+          f"absolute pressure (Pa): the solver's (0 at the free surface, `pressure.<name>` in measurements.csv) "
+          f"+ {P_ATM:g} Pa; NaN where no water is within reach",
+          _named("measurements", "pressure_probes"), _pressure, rate="pressure", series="pressure",
+          mirror=lambda rr, t, d, name: rr.scalar(t, f"pressure/{name}", d.fluid_pressure)),
+    Topic("wrenches", "sph/structures/{name}/wrench", msg.TYPES["wrench_stamped"], "record",
+          "force (N; N/m in 2D) and moment about the structure's reference point, in frame `<name>` (origin there)",
+          _named("structures"), _wrench, rate="wrenches", series="forces", mirror=_mirror_wrench),
+    Topic("commands", "sph/wavemaker/{name}/command", msg.TYPES["float64"], "command",
+          "target piston displacement (m)", _named("wavemakers"), series="wavemaker",
+          mirror=lambda rr, t, d, name: rr.scalar(t, f"wavemaker/{name}/command", d.data)),
+    Topic("joint_states", "sph/wavemaker/joint_states", msg.TYPES["joint_state"], "record",
+          "each piston as a prismatic joint (urdf/piston.urdf): position (m), velocity (m/s), effort = fluid force (N)",
+          _if_wavemakers, _joints, rate="joint_states", series="wavemaker", mirror=_mirror_joints),
+    Topic("diagnostics", "/diagnostics", msg.TYPES["diagnostic_array"], "stats",
+          "steps/s, real-time factor asked and achieved, particles, rejected commands by reason, stability",
+          build=_diagnostics, rate="diagnostics"),
+    Topic("scene", "sph/scene", msg.TYPES["marker_array"], "scene",
+          "the set-up in `sph_world`: tank, slopes, structures, gauges, probes, pistons",
+          build=lambda ctx, t, scene, name: msg.marker_array(t, ctx.frames.sim, scene_markers(scene)),
+          qos="latched", mirror=lambda rr, t, d, name: rr.markers(d.markers)),
+    Topic("tf_static", "/tf_static", msg.TYPES["tf_message"], "scene",
+          "`world` -> `sph_world` -> each structure's frame (live only where tf2_msgs is installed)",
+          build=lambda ctx, t, scene, name: msg.tf_message(t, static_transforms(scene, ctx.frames)), qos="latched"),
+)
+BY_KEY = {topic.key: topic for topic in REGISTRY}
+#: Rerun time-series roots, in registry order (the blueprint's time-series views).
+SERIES_ROOTS = tuple(dict.fromkeys(t.series for t in REGISTRY if t.series))
+LIVE_RATES = tuple(dict.fromkeys(t.rate for t in REGISTRY if t.rate))
+_REGEX = [(topic, topic.regex()) for topic in REGISTRY]
+
+
+def root_name(key, instance=None):
+    """A topic's name in the root namespace, as a headless run logs it (e.g. /sph/particles)."""
+    name = BY_KEY[key].name(instance)
+    return name if name.startswith("/") else "/" + name
+
+
+CLOCK = root_name("clock")
+PARTICLES = root_name("particles")
+DIAGNOSTICS = root_name("diagnostics")
+
+
+def match(name):
+    """(Topic, instance) of a resolved name under any namespace, e.g. /tank1/sph/gauges/g1; None if
+    it is no sph_ros topic."""
+    for topic, rx in _REGEX:
+        m = rx.match(name)
+        if m:
+            return topic, m.groupdict().get("name")
+    return None
+
+
+class SceneTopics:
+    """The registry applied to one scene. `resolve` turns a relative name into the node's (its
+    namespace and remappings); the default is the root namespace of a headless run."""
+
+    def __init__(self, scene, resolve=None, frames=Frames(), diagnostic_name="sph_ros: solver"):
+        self.scene = scene
+        self.frames = frames
+        self.diagnostic_name = diagnostic_name
+        from ..measure.sampler import still_level  # here: importing the sampler loads Numba
+
+        self.still = {g["name"]: float(still_level(scene, g)) for g in scene["measurements"]["gauges"]}
+        resolve = resolve or (lambda n: n if n.startswith("/") else "/" + n)
+        self.entries = [(resolve(t.name(i)), t, i) for t in REGISTRY for i in t.instances(scene)]
+        self.by_name = {name: (t, i) for name, t, i in self.entries}
+
+    def published(self):
+        """[(resolved name, Topic)] of what the solver publishes."""
+        return [(n, t) for n, t, _ in self.entries if not t.subscribed]
+
+    def subscribed(self):
+        """[(resolved name, Topic, instance)] of what the solver subscribes to."""
+        return [(n, t, i) for n, t, i in self.entries if t.subscribed]
+
+    def logged(self):
+        return [(n, t) for n, t, _ in self.entries if t.logged]
+
+    def name(self, key, instance=None):
+        return next(n for n, t, i in self.entries if t.key == key and i == instance)
+
+    def messages(self, source, t, data):
+        """[(resolved name, CDR bytes)] of every topic built from `source` (a key of SCHEDULE)."""
+        return [(n, topic.build(self, t, data, i)) for n, topic, i in self.entries if topic.source == source]
 
 
 def cloud_fields(solver, include_boundary=False):
@@ -80,13 +252,25 @@ def cloud_fields(solver, include_boundary=False):
             "pressure": solver.pressures()[:n], "density": p.rho[:n], "kind": p.kind[:n].astype(np.uint8)}
 
 
-def cloud_message(t, fields):
-    return msg.pointcloud2(t, FRAME, fields)
+# --- the README's topic table ------------------------------------------------------------------------------
+def _when(topic):
+    if topic.subscribed:
+        return "subscribed"
+    if topic.source == "scene":
+        return "once per episode (latched)"
+    when = f"each {'sample' if SCHEDULE[topic.source] == 'sample' else 'particle frame'} (rates.{SCHEDULE[topic.source]})"
+    return when + (f"; live: rates.{topic.rate}" if topic.rate else "")
 
 
-def diagnostics_message(t, stats):
-    """stats: dict with status ('ok'|'warn'|'error'), message, and key -> value pairs."""
-    level = {"ok": 0, "warn": 1, "error": 2}[stats["status"]]
-    values = {k: (f"{v:.6g}" if isinstance(v, float) else str(v)) for k, v in stats.items()
-              if k not in ("status", "message")}
-    return msg.diagnostic_array(t, [("sph_ros: solver", level, stats["message"], values)])
+def readme_table():
+    """The Markdown table of every topic, as the README carries it."""
+    rows = ["| topic | type | QoS | published | log / Rerun | what |", "| --- | --- | --- | --- | --- | --- |"]
+    for t in REGISTRY:
+        name = t.pattern.replace("{name}", "<name>")
+        kept = ", ".join(x for x, on in (("log", t.logged), ("Rerun", t.mirror)) if on) or "-"
+        rows.append(f"| `{name}` | {t.type.replace('/msg/', '/')} | {t.qos} | {_when(t)} | {kept} | {t.what} |")
+    return "\n".join(rows) + "\n"
+
+
+if __name__ == "__main__":
+    print(readme_table(), end="")
