@@ -12,9 +12,12 @@ COMMANDS = {
     "solver": ("sph_ros.node.solver_cli", "the ROS 2 co-simulation node (parameters after --ros-args)"),
     "controller": ("sph_ros.node.controller_cli", "an example controller driving a wavemaker over its command topic"),
     "replay": ("sph_ros.node.replay", "republish a log with its timing and /clock, or convert it to Rerun"),
+    "recover": ("sph_ros.node.recover", "rewrite a log cut off by a hard kill as a valid rosbag2 folder"),
     "validate": ("sph_ros.validation.command", "run the validation cases at several resolutions: report.md, results.json, plots"),
     "sweep": ("sph_ros.sweep", "run a grid of scene variants on Dask: one table and force/moment plots"),
 }
+
+ROS_ARGS = ("solver", "controller", "replay")  # the commands that take --ros-args ...
 
 
 def _threads(argv):
@@ -39,7 +42,7 @@ def main(argv=None):
         modules[name] = importlib.import_module(mod)
         modules[name].add_arguments(p)
     args, rest = parser.parse_known_args(argv)
-    if rest and args.command not in ("solver", "controller"):
+    if rest and args.command not in ROS_ARGS:
         parser.error(f"unrecognized arguments: {' '.join(rest)}")
     args.ros_args = rest
     if threads:

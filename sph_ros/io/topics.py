@@ -221,8 +221,8 @@ class SceneTopics:
         self.by_name = {name: (t, i) for name, t, i in self.entries}
 
     def published(self):
-        """[(resolved name, Topic)] of what the solver publishes."""
-        return [(n, t) for n, t, _ in self.entries if not t.subscribed]
+        """[(resolved name, Topic, instance)] of what the solver publishes."""
+        return [(n, t, i) for n, t, i in self.entries if not t.subscribed]
 
     def subscribed(self):
         """[(resolved name, Topic, instance)] of what the solver subscribes to."""

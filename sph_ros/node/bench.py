@@ -89,7 +89,7 @@ def cloud(points_list, rate, seconds, domain_id):
     for n in points_list:
         fields = {k: rng.random(n) for k in ("x", "y", "z", "vx", "vy", "vz", "pressure", "density")}
         fields["kind"] = np.zeros(n, np.uint8)
-        cdr = tp.cloud_message(0.0, fields)
+        cdr = msg.pointcloud2(0.0, "sph_world", fields)
         sub = start_subscriber(domain_id, [(tp.PARTICLES, typ)], seconds + 6.0)
         t_wait = time.perf_counter() + 10.0
         while pub.get_subscription_count() == 0 and time.perf_counter() < t_wait:
@@ -145,7 +145,7 @@ def overhead(scene_path, t_end, repeat, domain_id):
 
             node = SolverNode(context=ctx, parameter_overrides=SolverNode.overrides(
                 scene=scene_path, overrides=overrides, out_dir=f"{tmp}/node{r}"))
-            sub = start_subscriber(domain_id, [list(x) for x in node.topics], 3600.0)
+            sub = start_subscriber(domain_id, [list(x) for x in node.topic_types()], 3600.0)
             node.wait_for_subscribers(10.0)
             t0 = time.perf_counter()
             node.run()

@@ -2,7 +2,7 @@
 
 It listens to /clock and, for each simulated time t it hears (or at `rate` Hz of simulated time),
 publishes the target paddle displacement X(t + lead) of a scripted signal on
-/sph/wavemaker/<wavemaker>/command (std_msgs/Float64). The signals are those of the scene files
+sph/wavemaker/<wavemaker>/command (std_msgs/Float64; relative, so that it follows the node's namespace). The signals are those of the scene files
 (sph_ros.core.wavemaker.Script): a tanh-ramped sinusoid, the seed's tanh-blended multi-frequency
 segments (eqs. 19-22) and Goring's solitary-wave paddle trajectory. With `-p scene:=FILE` the signal,
 water depth and gravity come from that scene's wavemaker entry; otherwise from the parameters.
@@ -24,11 +24,11 @@ from ..io import topics as tp  # noqa: E402
 from ..scene import load_scene  # noqa: E402
 from ..scene.derived import water_depth  # noqa: E402
 from ..scene.schema import SCRIPTS, OneOf, validate  # noqa: E402
-from .ros_types import RELIABLE  # noqa: E402
+from .ros_types import qos_profile  # noqa: E402
 
 #: name -> (default, description)
 PARAMETERS = {
-    "wavemaker": ("piston", "name of the wavemaker to drive (its topic is /sph/wavemaker/<name>/command)"),
+    "wavemaker": ("piston", "name of the wavemaker to drive (its topic is sph/wavemaker/<name>/command)"),
     "scene": ("", "take the signal, depth and gravity from this scene's wavemaker entry (overrides the rest)"),
     "signal": ("sine", "sine | segments | solitary | none"),
     "stroke": (0.12, "sine: full stroke (m)"),
@@ -98,9 +98,10 @@ class ControllerNode(Node):
         self.lead, self.rate, self.t_end = get("lead"), get("rate"), get("t_end")
         if not math.isfinite(self.rate) or self.rate < 0:
             raise ParameterError(f"parameter rate = {self.rate!r}: expected a rate >= 0 Hz")
-        self.topic = tp.command_topic(self.wavemaker)
-        self.pub = self.create_publisher(Float64, self.topic, RELIABLE)
-        self.create_subscription(Clock, tp.CLOCK, self._on_clock, RELIABLE)
+        commands, clock = tp.BY_KEY["commands"], tp.BY_KEY["clock"]
+        self.pub = self.create_publisher(Float64, commands.name(self.wavemaker), qos_profile(commands.qos))
+        self.topic = self.pub.topic_name
+        self.create_subscription(Clock, clock.name(), self._on_clock, qos_profile(clock.qos))
         self.next_t = -math.inf
         self.done = False
         self.sent = 0

@@ -1,6 +1,7 @@
 """`sph-ros controller [--ros-args ...]`: starts the example controller (sph_ros.node.controller).
 
 Kept apart from the node so that `sph-ros` lists its commands without importing rclpy."""
+import signal
 import sys
 
 
@@ -14,24 +15,28 @@ def main(args):
 
     ros_env.apply_defaults()
     import rclpy
-    from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
 
     from ..scene import SceneError
     from .controller import ControllerNode, ParameterError
 
-    rclpy.init(args=["sph_ros_controller", *args.ros_args])
+    # SIGINT and SIGTERM end the loop below, so the last log line goes out before rclpy shuts down
+    # (with rclpy's own handler the context is gone first and /rosout reports an error)
+    rclpy.init(args=["sph_ros_controller", *args.ros_args], signal_handler_options=SignalHandlerOptions.NO)
     try:
         node = ControllerNode()
     except (SceneError, ParameterError) as e:
         print(f"sph-ros controller: {e}", file=sys.stderr)
         rclpy.try_shutdown()
         return 2
+    stop = []
+    old = {s: signal.signal(s, lambda signum, _frame: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        while rclpy.ok() and not node.done:
+        while rclpy.ok() and not node.done and not stop:
             rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
     finally:
+        for s, h in old.items():
+            signal.signal(s, h)
         node.get_logger().info(f"sent {node.sent} commands on {node.topic}")
         node.destroy_node()
         rclpy.try_shutdown()

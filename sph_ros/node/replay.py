@@ -1,10 +1,15 @@
-"""`sph-ros replay LOG [--rate R] [--loop]`: republish a log onto its topics with its original timing
-(scaled by R) and /clock; `sph-ros replay LOG --to-rerun OUT.rrd`: convert a log to a Rerun recording.
+"""`sph-ros replay LOG [--rate R] [--loop] [--ros-args ...]`: republish a log onto its topics with its
+original timing (scaled by R) and /clock; `sph-ros replay LOG --to-rerun OUT.rrd`: convert a log to a
+Rerun recording.
 
 LOG is a rosbag2 folder (metadata.yaml + .mcap) or a run folder holding one as log/. A log cut off by
-a hard kill replays up to its last complete chunk. The CDR bytes are republished as they are (no
-decoding), each topic with the QoS the solver offers it (sensor-data for the particle cloud); if the
-log has no /clock, one is published at each message's log time."""
+a hard kill replays up to its last complete chunk (`sph-ros recover` rewrites it as a valid bag). The
+CDR bytes are republished as they are (no decoding), each topic with the QoS the solver offers it
+(io.topics: sensor-data for the particle cloud, latched for the scene and /tf_static). The command
+topics the solver subscribes to are left out unless --include-commands, so that a replay beside a
+running solver does not drive its paddle. The log's names are absolute: remap them with
+`--ros-args -r /sph/particles:=/replay/particles`. If the log has no /clock, one is published at each
+message's log time."""
 import signal
 import sys
 import time
@@ -20,7 +25,10 @@ def add_arguments(p):
     p.add_argument("--loop", action="store_true", help="start again at the end, until interrupted")
     p.add_argument("--wait", type=float, default=1.0, metavar="S",
                    help="wait up to S wall seconds for a subscriber on every topic before playing (default 1)")
+    p.add_argument("--include-commands", action="store_true",
+                   help="republish the logged wavemaker commands too (they drive a solver listening on them)")
     p.add_argument("--to-rerun", metavar="OUT.rrd", help="write a Rerun recording instead of publishing")
+    p.epilog = "ROS arguments follow --ros-args, e.g. --ros-args -r /sph/particles:=/replay/particles"
 
 
 def log_folder(path):
@@ -40,7 +48,13 @@ def logged_topics(folder):
     return topics
 
 
-def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None):
+def is_command(name):
+    """Whether a logged topic is one the solver subscribes to (a wavemaker command)."""
+    found = tp.match(name)
+    return bool(found) and found[0].subscribed
+
+
+def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None, include_commands=False, ros_args=()):
     """Publish the log's messages at log time / rate; returns the number published."""
     from .. import ros_env
 
@@ -51,13 +65,18 @@ def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None):
     from ..io import messages as msg
     from .ros_types import message_class, qos_for
 
-    topics = logged_topics(folder)
+    topics = {t: typ for t, typ in logged_topics(folder).items() if include_commands or not is_command(t)}
     clock_from_log = tp.CLOCK in topics
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=["sph_ros_replay", *ros_args], context=ctx, domain_id=domain_id,
+               signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node("sph_replay", context=ctx)
-    wanted = {**topics, tp.CLOCK: msg.TYPES["clock"]}
-    pubs = {t: node.create_publisher(message_class(typ), t, qos_for(t)) for t, typ in wanted.items()}
+    pubs = {}
+    for t, typ in {**topics, tp.CLOCK: msg.TYPES["clock"]}.items():
+        try:
+            pubs[t] = node.create_publisher(message_class(typ), t, qos_for(t))
+        except ImportError:
+            node.get_logger().info(f"{typ.split('/')[0]} is not installed: {t} is not replayed")
     stop = []
     old = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
     end = time.perf_counter() + wait
@@ -70,6 +89,8 @@ def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None):
             for m in read_messages(folder):
                 if stop:
                     break
+                if m.topic not in pubs:
+                    continue
                 t0 = m.log_time if t0 is None else t0
                 delay = wall0 + (m.log_time - t0) * 1e-9 / rate - time.perf_counter()
                 if delay > 0:
@@ -89,42 +110,20 @@ def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None):
 
 
 def to_rerun(folder, out):
-    """Write the log's particles and time series to a Rerun recording with the shipped layout, on the
-    sim_time timeline (the log time); returns {topic type: messages converted}."""
-    import numpy as np
-
+    """Write the log's messages that the registry mirrors (particles, scene, time series) to a Rerun
+    recording with the shipped layout, on the sim_time timeline (the log time); returns
+    {topic type: messages converted}."""
     from ..io import messages as msg
     from ..io.rerun_log import RerunLog
 
     counts = {}
     with RerunLog(path=out, app_id="sph_ros_replay") as rr:
         for m in read_messages(folder):
-            t, name = m.log_time * 1e-9, m.topic.rstrip("/").split("/")
-            kind = m.type_name.split("/")[-1]
-            if kind in ("Clock", "DiagnosticArray"):
+            found = tp.match(m.topic)
+            if not found or found[0].mirror is None:
                 continue
-            d = msg.decode(m.type_name, m.data)
-            if kind == "PointCloud2":
-                c = msg.cloud_points(d)
-                pos = np.stack([c["x"], c["y"], c["z"]], axis=1)
-                speed = np.sqrt(c["vx"].astype(float) ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
-                kinds = c["kind"] if "kind" in c.dtype.names else np.zeros(len(c), np.uint8)
-                rr.particles(t, pos, speed, c["pressure"], kinds)
-            elif kind == "PointStamped":
-                rr.scalar(t, f"gauges/{name[-1]}", d.point.z)
-            elif kind == "Vector3Stamped":
-                rr.scalar(t, f"probes/{name[-1]}", [d.vector.x, d.vector.y, d.vector.z])
-            elif kind == "WrenchStamped":
-                f, q = d.wrench.force, d.wrench.torque
-                rr.scalar(t, f"forces/{name[-2]}/force", [f.x, f.y, f.z])
-                rr.scalar(t, f"forces/{name[-2]}/moment", [q.x, q.y, q.z])
-            elif kind == "JointState":
-                for i, joint in enumerate(d.name):
-                    rr.scalar(t, f"wavemaker/{joint}", [d.position[i], d.velocity[i], d.effort[i]])
-            elif kind == "Float64" and m.topic.endswith("/command"):
-                rr.scalar(t, f"wavemaker/{name[-2]}/command", d.data)
-            else:
-                continue
+            topic, instance = found
+            topic.mirror(rr, m.log_time * 1e-9, msg.decode(m.type_name, m.data), instance)
             counts[m.type_name] = counts.get(m.type_name, 0) + 1
     return counts
 
@@ -142,6 +141,7 @@ def main(args):
     if not args.rate > 0:
         print(f"sph-ros replay: --rate {args.rate!r}: expected a speed > 0", file=sys.stderr)
         return 2
-    sent = republish(folder, args.rate, args.loop, args.wait)
+    sent = republish(folder, args.rate, args.loop, args.wait, include_commands=args.include_commands,
+                     ros_args=args.ros_args)
     print(f"replayed {sent} messages from {folder}")
     return 0

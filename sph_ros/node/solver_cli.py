@@ -12,6 +12,9 @@ def add_arguments(p):
     p.add_argument("--t-end", type=float, help="simulated seconds to run (parameter t_end)")
     p.add_argument("--rerun-serve", action="store_true",
                    help="host a Rerun server on 127.0.0.1:9876 (parameter rerun_serve)")
+    p.add_argument("--managed", action="store_true",
+                   help="a lifecycle node: configure loads the scene, activate steps, deactivate pauses, "
+                        "cleanup closes the episode")
     p.epilog = ("ROS arguments follow --ros-args, e.g. --ros-args -p real_time_factor:=1.0 "
                 "--params-file config/solver_params.yaml (every parameter, with its meaning and default); "
                 "the options above take precedence over them.")
@@ -26,13 +29,13 @@ def main(args):
 
     from ..scene import SceneError
     from . import settings
-    from .solver_node import SolverNode
+    from .solver_node import ManagedSolverNode, SolverNode
 
     values = {"scene": args.scene, "out_dir": args.out, "t_end": args.t_end,
               "rerun_serve": args.rerun_serve or None, "overrides": args.set or None}
     rclpy.init(args=["sph_ros_solver", *args.ros_args], signal_handler_options=SignalHandlerOptions.NO)
     try:
-        node = SolverNode(parameter_overrides=settings.parameter_list(
+        node = (ManagedSolverNode if args.managed else SolverNode)(parameter_overrides=settings.parameter_list(
             **{k: v for k, v in values.items() if v is not None}))
     except (SceneError, settings.SettingsError, OSError) as e:
         print(f"sph-ros solver: {e}", file=sys.stderr)

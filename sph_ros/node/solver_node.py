@@ -1,33 +1,41 @@
-"""`sph-ros solver` / `ros2 run sph_ros solver`: the SPH co-simulation node.
+"""`sph-ros solver` / `ros2 run sph_ros solver`: the SPH co-simulation node, plain or managed.
 
-The solver runs in the main thread; an executor thread serves the command subscriptions and the
-/sph/pause, /sph/resume, /sph/reset services (std_srvs/Trigger). Every message is built once as CDR
-by sph_ros.simulation.Simulation, published as those bytes and logged, so the node and the headless
-`sph-ros run` share one pipeline and leave the same files (log/, recording.rrd, summary.json).
+The solver runs in the main thread; an executor thread serves the command subscriptions, the
+parameter services and the sph/pause, sph/resume, sph/reset services (std_srvs/Trigger), and hands
+every request that touches the run to the solver thread. Every message is built once as CDR by
+sph_ros.simulation.Simulation from the topic registry (sph_ros.io.topics), published as those bytes
+and logged, so the node and the headless `sph-ros run` share one pipeline and leave the same files.
 
+- Names are relative (sph/particles, sph/pause, ...): `-r __ns:=/tank1` moves them all. /clock,
+  /diagnostics and /tf_static stay global, as ROS expects.
 - /clock carries simulated time at every sample and every message is stamped with it.
 - Lockstep (-p lockstep:=true): the control period is the sampling period; at each sample the solver
   waits for one command on every wavemaker topic (lockstep_timeout wall seconds, then a warning).
 - End of a run (t_end reached, or the run blew up): the episode's outputs are closed (a blow-up is
   first published on /diagnostics as an error); with exit_at_end the node exits (code 0 at t_end,
-  1 after a blow-up), otherwise it stays up and /sph/reset starts a new episode.
-- /sph/reset closes the current episode and starts the scene again at t = 0 (/clock jumps back, as
+  1 after a blow-up), otherwise it stays up and sph/reset starts a new episode.
+- sph/reset closes the current episode and starts the scene again at t = 0 (/clock jumps back, as
   in other robotics simulators); episode n >= 1 writes to <out_dir>/reset_<n>/.
 - SIGINT and SIGTERM close the log and the recording cleanly and exit with code 0.
+- The managed node (`--managed`, a lifecycle node): configure loads the scene and opens an episode,
+  activate steps it, deactivate pauses it, cleanup closes it; its parameters can change while it is
+  unconfigured.
 """
+import collections
 import functools
+import math
 import queue
 import signal
-import sys
 import threading
 import time
-from pathlib import Path
 
 from .. import ros_env
 
 ros_env.apply_defaults()
 
+from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.serialization import deserialize_message  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
@@ -37,90 +45,193 @@ from ..core.solver import BlowUp  # noqa: E402
 from ..io import messages as msg  # noqa: E402
 from ..io import topics as tp  # noqa: E402
 from ..scene import load_scene  # noqa: E402
-from .. import paths  # noqa: E402
 from ..simulation import Simulation  # noqa: E402
 from . import settings  # noqa: E402
 from .commands import CommandInbox  # noqa: E402
-from .ros_types import RELIABLE, message_class, qos_for  # noqa: E402
+from .ros_types import message_class, qos_profile  # noqa: E402
 
 SERVICE_WAIT_S = 10.0
+CONFIGURE_WAIT_S = 300.0  # loading a scene may compile the Numba kernels
+RTF_WARN = 0.9  # /diagnostics warns below this fraction of the real-time factor asked for
 
 
 class Decimator:
-    """Live publishing of each measurement topic at its own rate: every k-th message it is given,
-    k = round(generated rate / asked rate), so the live rate divides the sampling rate exactly."""
+    """Live publishing of each topic with a live rate (the registry's `rate`) at that rate: every
+    k-th message, k = round(generated rate / asked rate), so the live rate divides the generated one."""
 
-    def __init__(self, scene, live_rates):
-        o = scene["output"]
-        generated = {"diagnostics": 1.0 / o["particles_every"]}
-        generated.update(dict.fromkeys(("gauges", "probes", "wrenches", "joint_states"), 1.0 / o["sample_every"]))
-        self.every = {g: max(1, round(generated[g] / r)) if r else 1 for g, r in live_rates.items()}
+    def __init__(self, topics, sample_every, particles_every, live_rates):
+        self.topics = topics
         self.count = {}
+        self.update(sample_every, particles_every, live_rates)
 
-    @staticmethod
-    def group(topic):
-        if topic.startswith("/sph/gauges/"):
-            return "gauges"
-        if topic.startswith("/sph/probes/"):
-            return "probes"
-        if topic.startswith("/sph/structures/"):
-            return "wrenches"
-        return {tp.JOINTS: "joint_states", tp.DIAGNOSTICS: "diagnostics"}.get(topic)
+    def update(self, sample_every, particles_every, live_rates):
+        generated = {"sample": 1.0 / sample_every, "particles": 1.0 / particles_every}
+        schedule = {t.rate: tp.SCHEDULE[t.source] for t in tp.REGISTRY if t.rate}
+        self.every = {r: max(1, round(generated[schedule[r]] / asked)) if asked else 1
+                      for r, asked in live_rates.items()}
 
-    def due(self, topic):
-        g = self.group(topic)
-        if g is None:
+    def due(self, name):
+        rate = self.topics.by_name[name][0].rate
+        if rate is None:
             return True
-        n = self.count.get(topic, 0)
-        self.count[topic] = n + 1
-        return n % self.every[g] == 0
+        n = self.count.get(name, 0)
+        self.count[name] = n + 1
+        return n % self.every[rate] == 0
 
 
-class SolverNode(Node):
-    def __init__(self, **node_kwargs):
-        super().__init__("sph_solver", **node_kwargs)
-        settings.declare(self)
-        self.cfg = settings.read(self, paths.default_scene())
-        self.scene = load_scene(self.cfg.scene, self.cfg.scene_overrides())
-        if (self.cfg.out_dir / "log").exists():
-            raise settings.SettingsError(f"parameter out_dir = {str(self.cfg.out_dir)!r} already holds a log; "
-                                         "choose another folder or remove it")
-        self.t_end = self.scene["time"]["t_end"]
-        self.topics = tp.published_topics(self.scene)
-        self._pubs = {t: self.create_publisher(message_class(typ), t, qos_for(t)) for t, typ in self.topics}
-        self._gate = Decimator(self.scene, self.cfg.live_rates)
-        names = [w["name"] for w in self.scene["wavemakers"]]
-        self.inbox = CommandInbox(names)
-        for name in names:
-            self.create_subscription(Float64, tp.command_topic(name), functools.partial(self._on_command, name),
-                                     RELIABLE, raw=True)
+class RateMonitor:
+    """The real-time factor achieved over the wall time since its last reading."""
+
+    def __init__(self):
+        self.ref = None
+
+    def restart(self):
+        self.ref = None
+
+    def read(self, sim_t):
+        now = time.perf_counter()
+        ref, self.ref = self.ref, (now, sim_t)
+        if ref is None or now <= ref[0] or sim_t <= ref[1]:
+            return None
+        return (sim_t - ref[1]) / (now - ref[0])
+
+
+def rejection_key(value):
+    """The counter a rejected command goes to (PistonDrive.command rejects non-finite values and
+    targets beyond the stroke)."""
+    return "not_finite" if not math.isfinite(value) else "outside_stroke"
+
+
+class NodeSimulation(Simulation):
+    """A Simulation whose /diagnostics and summary.json also carry what the node knows: the real-time
+    factor asked and achieved, and the rejected commands by reason."""
+
+    def __init__(self, node, *args, **kwargs):
+        self.node = node
+        super().__init__(*args, **kwargs)
+
+    def stats(self):
+        return self.node.amend_stats(self, super().stats())
+
+    def summary(self):
+        return {**super().summary(), "rejected_commands": dict(self.node.rejected)}
+
+
+class SolverBase:
+    """What the plain and the managed node share; mixed into rclpy's Node or LifecycleNode."""
+
+    def _setup(self, read_only):
+        settings.declare(self, read_only=read_only)
+        self.add_pre_set_parameters_callback(settings.integers_as_doubles)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
         self._requests = queue.Queue()
         self._wake = threading.Event()
         for kind in ("pause", "resume", "reset"):
-            self.create_service(Trigger, f"/sph/{kind}", functools.partial(self._on_service, kind))
-        self.rejected = 0
-        self.episode = 0
+            self.create_service(Trigger, f"sph/{kind}", functools.partial(self._on_service, kind))
+        self.cfg = None
+        self.scene = None
+        self.sim = None
+        self.inbox = CommandInbox([])
+        self.rejected = collections.Counter()
+        self._rtf = RateMonitor()
+        self._pubs, self._subs, self._latched = {}, [], {}
+        self._live = False
+        self._told_missing = set()
+        self.episode = -1
         self.paused = False
         self.stop_reason = None
         self.exit_code = 0
         self._pace_ref = None
-        self.sim = None
-        self._start_episode()
+        self.last_summary = None
 
     # --- ROS callbacks (executor thread) ------------------------------------------------------------
     def _on_command(self, name, cdr):
         self.inbox.put(name, deserialize_message(cdr, Float64).data, cdr)
 
     def _on_service(self, kind, _request, response):
+        response.success, response.message = self._request(kind, SERVICE_WAIT_S)
+        return response
+
+    def _request(self, kind, wait):
+        """Have the solver thread run _do_<kind>; (ok, message)."""
         done, result = threading.Event(), {}
         self._requests.put((kind, done, result))
         self._wake.set()
         self.inbox.notify()
-        if done.wait(SERVICE_WAIT_S):
-            response.success, response.message = result["ok"], result["message"]
-        else:
-            response.success, response.message = False, f"the solver did not answer within {SERVICE_WAIT_S:g} s"
-        return response
+        if done.wait(wait):
+            return result["ok"], result["message"]
+        return False, f"the solver did not answer within {wait:g} s"
+
+    def _on_set_parameters(self, parameters):
+        """Run-time changes: real_time_factor and the rates apply at once; the rest only while no
+        scene is loaded (the managed node, unconfigured; the plain node holds them read-only)."""
+        for p in parameters:
+            if p.name in settings.PARAMETERS and p.name not in settings.DYNAMIC and self.cfg is not None:
+                return SetParametersResult(successful=False, reason=(
+                    f"{p.name} is read when the scene is loaded; clean up the node (lifecycle) to change it"))
+        for p in parameters:
+            if p.name in settings.DYNAMIC and self.cfg is not None:
+                self._apply(p.name, p.value)
+        return SetParametersResult(successful=True)
+
+    def _apply(self, name, value):
+        self.cfg.apply(name, value)
+        self._pace_ref = None
+        self._rtf.restart()
+        if self.sim is not None:
+            self.sim.sample_every, self.sim.particles_every = self._periods()
+            self._gate.update(*self._periods(), self.cfg.live_rates)
+
+    def _periods(self):
+        """(sample period, particle-frame period) of simulated time: the rates asked, else the scene's."""
+        o = self.scene["output"]
+        return (1.0 / self.cfg.sample_rate if self.cfg.sample_rate else o["sample_every"],
+                1.0 / self.cfg.particles_rate if self.cfg.particles_rate else o["particles_every"])
+
+    # --- the scene: topics, publishers, subscriptions -----------------------------------------------
+    def _load(self):
+        """Read the parameters, load the scene and create its publishers and subscriptions."""
+        cfg = settings.read(self)
+        scene = load_scene(cfg.scene, cfg.scene_overrides())
+        if self.episode < 0 and (cfg.out_dir / "log").exists():
+            raise settings.SettingsError(f"parameter out_dir = {str(cfg.out_dir)!r} already holds a log; "
+                                         "choose another folder or remove it")
+        self.cfg, self.scene = cfg, scene
+        self.t_end = scene["time"]["t_end"]
+        self.topics = tp.SceneTopics(scene, resolve=self.resolve_topic_name, frames=cfg.frames,
+                                     diagnostic_name=f"sph_ros: {self.get_fully_qualified_name()}")
+        for name, topic, instance in self.topics.published():
+            try:
+                cls = message_class(topic.type)
+            except ImportError:
+                package = topic.type.split("/")[0]
+                if package not in self._told_missing:
+                    self._told_missing.add(package)
+                    self.get_logger().info(f"{package} is not installed (a pip-only ROS): {name} is written to "
+                                           "the log but not published live")
+                continue
+            self._pubs[name] = self.create_publisher(cls, topic.name(instance), qos_profile(topic.qos))
+            if topic.qos == "latched":
+                self._latched[name] = None
+        self.inbox = CommandInbox([i for _, _, i in self.topics.subscribed()])
+        for name, topic, instance in self.topics.subscribed():
+            self._subs.append(self.create_subscription(
+                Float64, topic.name(instance), functools.partial(self._on_command, instance),
+                qos_profile(topic.qos), raw=True))
+        self.drive_topics = {i: n for n, _, i in self.topics.subscribed()}
+        self.episode += 1  # a managed node configured again goes on counting episodes
+
+    def _unload(self):
+        for pub in self._pubs.values():
+            self.destroy_publisher(pub)
+        for sub in self._subs:
+            self.destroy_subscription(sub)
+        self._pubs, self._subs, self._latched = {}, [], {}
+        self.cfg = self.scene = None
+
+    def topic_types(self):
+        """[(resolved name, ROS type)] of what the node publishes."""
+        return [(n, t.type) for n, t, _ in self.topics.published()]
 
     # --- episodes -------------------------------------------------------------------------------------
     def _episode_dir(self):
@@ -128,9 +239,13 @@ class SolverNode(Node):
 
     def _start_episode(self):
         self._counts = self.inbox.counts()
-        self.sim = Simulation(self.scene, self._episode_dir(), publish=self._publish,
-                              rerun_connect=self.cfg.rerun_connect or None, rerun_serve=self.cfg.rerun_serve,
-                              extra_topics=tp.command_topics(self.scene))
+        sample_every, particles_every = self._periods()
+        self._gate = Decimator(self.topics, sample_every, particles_every, self.cfg.live_rates)
+        self._rtf.restart()
+        self.sim = NodeSimulation(self, self.scene, self._episode_dir(), publish=self._publish,
+                                  sample_every=sample_every, particles_every=particles_every,
+                                  rerun_connect=self.cfg.rerun_connect or None, rerun_serve=self.cfg.rerun_serve,
+                                  topics=self.topics)
         self.drives = {d.name: d for d in self.sim.setup.drives}
         self._pace_ref = None
         self._handshake = self.cfg.lockstep and bool(self.drives)
@@ -153,13 +268,40 @@ class SolverNode(Node):
         if self.cfg.exit_at_end:
             self.stop_reason = "end of run"
         else:
-            self.get_logger().info("run ended; the node stays up: /sph/reset starts a new episode")
+            self.get_logger().info("run ended; the node stays up: sph/reset starts a new episode")
 
     # --- publishing (called by Simulation, solver thread) -------------------------------------------
-    def _publish(self, topic, cdr):
+    def _publish(self, name, cdr):
+        if name in self._latched:
+            self._latched[name] = cdr
+        pub = self._pubs.get(name)
+        if pub is None or not self._live:
+            return
         failing = self.sim is not None and self.sim.status != "ok"
-        if self._gate.due(topic) or (failing and topic == tp.DIAGNOSTICS):
-            self._pubs[topic].publish(cdr)
+        if self._gate.due(name) or (failing and name == self.topics.name("diagnostics")):
+            pub.publish(cdr)
+
+    def _go_live(self):
+        """Start publishing; latched topics get their message of this episode again."""
+        self._live = True
+        for name, cdr in self._latched.items():
+            if cdr is not None:
+                self._pubs[name].publish(cdr)
+
+    def amend_stats(self, sim, stats):
+        """The node's part of /diagnostics: real-time factor asked and achieved (since the last frame;
+        a WARN below RTF_WARN of the asked one), rejected commands by reason."""
+        asked = self.cfg.real_time_factor
+        achieved = self._rtf.read(sim.t) if sim.compile_s is not None else None  # the first step compiles
+        stats["real_time_factor_asked"] = asked
+        stats["real_time_factor_recent"] = "n/a" if achieved is None else achieved
+        stats["rejected_commands"] = sum(self.rejected.values())
+        stats.update({f"rejected_commands.{k}": n for k, n in sorted(self.rejected.items())})
+        if stats["status"] == "ok" and asked and achieved is not None and achieved < RTF_WARN * asked:
+            stats["status"] = "warn"
+            stats["message"] = (f"real-time factor {achieved:.3g}, below {100 * RTF_WARN:g} % of the "
+                                f"{asked:g} asked for")
+        return stats
 
     def wait_for_subscribers(self, timeout):
         """Until every published topic has a subscriber (True) or the timeout (False)."""
@@ -240,29 +382,31 @@ class SolverNode(Node):
     def _apply_commands(self):
         sim = self.sim
         for name, value, cdr in self.inbox.take():
-            sim.outputs.write(tp.command_topic(name), sim.t, cdr)
+            topic = self.drive_topics[name]
+            sim.outputs.write(topic, sim.t, cdr)
             reason = self.drives[name].command(value, sim.t)
             if reason:
-                self.rejected += 1
+                self.rejected[rejection_key(value)] += 1
+                counts = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in sorted(self.rejected.items()))
                 self.get_logger().warning(
-                    f"{tp.command_topic(name)} rejected at t = {sim.t:.4g} s: {reason}; the paddle keeps its "
-                    f"previous target ({self.rejected} rejected so far)", throttle_duration_sec=2.0)
+                    f"{topic} rejected at t = {sim.t:.4g} s: {reason}; the paddle keeps its previous target "
+                    f"({sum(self.rejected.values())} rejected so far: {counts})", throttle_duration_sec=1.0)
 
     def _controller_ready(self):
         """Lockstep start: wait for a controller on every command topic and a /clock subscriber, then
         send it the current time again (the first /clock may have gone out before it was matched)."""
-        ready = (self._pubs[tp.CLOCK].get_subscription_count() > 0
-                 and all(self.count_publishers(tp.command_topic(n)) > 0 for n in self.drives))
+        clock = self._pubs[self.topics.name("clock")]
+        ready = clock.get_subscription_count() > 0 and all(
+            self.count_publishers(self.drive_topics[n]) > 0 for n in self.drives)
         if not ready:
             self.get_logger().info("lockstep: waiting for a controller on "
-                                   + ", ".join(tp.command_topic(n) for n in self.drives), throttle_duration_sec=5.0)
+                                   + ", ".join(self.drive_topics[n] for n in self.drives), throttle_duration_sec=5.0)
             self._wake.wait(0.05)
             self._wake.clear()
             return False
         self._handshake = False
-        counts = self._counts
-        self._pubs[tp.CLOCK].publish(msg.clock(self.sim.t))
-        self._await_commands(counts)
+        clock.publish(msg.clock(self.sim.t))
+        self._await_commands(self._counts)
         return True
 
     def _await_commands(self, counts):
@@ -270,7 +414,7 @@ class SolverNode(Node):
                                      wake=lambda: self.stop_reason is not None or not self._requests.empty())
         if late and self.stop_reason is None and self._requests.empty():
             self.get_logger().warning(
-                f"lockstep: no command on {', '.join(tp.command_topic(n) for n in late)} within "
+                f"lockstep: no command on {', '.join(self.drive_topics[n] for n in late)} within "
                 f"{self.cfg.lockstep_timeout:g} s for the control period at t = {self.sim.t:.4g} s; stepping on "
                 "with the last target", throttle_duration_sec=5.0)
 
@@ -288,11 +432,14 @@ class SolverNode(Node):
         elif now - due > 1.0:  # running behind by more than a second: no burst to catch up
             self._pace_ref = (now, self.sim.t)
 
-    # --- services (served in the solver thread) -----------------------------------------------------
+    # --- requests (served in the solver thread) -------------------------------------------------------
     def _serve_requests(self):
         while not self._requests.empty():
             kind, done, result = self._requests.get()
-            result["ok"], result["message"] = getattr(self, f"_do_{kind}")()
+            try:
+                result["ok"], result["message"] = getattr(self, f"_do_{kind}")()
+            except Exception as e:  # a bad scene or parameter at configure: the caller says why
+                result["ok"], result["message"] = False, f"{type(e).__name__}: {e}"
             done.set()
 
     def _answer_pending(self, message):
@@ -303,21 +450,28 @@ class SolverNode(Node):
 
     def _do_pause(self):
         if self.sim is None:
-            return False, "the run has ended; /sph/reset starts a new episode"
+            return False, "no episode is running; sph/reset starts a new one"
         self.paused = True
         return True, f"paused at t = {self.sim.t:.6g} s"
 
     def _do_resume(self):
         if self.sim is None:
-            return False, "the run has ended; /sph/reset starts a new episode"
+            return False, "no episode is running; sph/reset starts a new one"
+        if not self._live:
+            return False, "the node is inactive; activate it"
         self.paused, self._pace_ref = False, None
+        self._rtf.restart()
         return True, f"resumed at t = {self.sim.t:.6g} s"
 
     def _do_reset(self):
+        if self.cfg is None:
+            return False, "no scene is loaded; configure the node first"
         if self.sim is not None:
-            self._end_episode("interrupted", "reset by /sph/reset")
+            self._end_episode("interrupted", "reset by sph/reset")
         self.episode += 1
         self._start_episode()
+        if self._live:
+            self._go_live()
         return True, f"reset to t = 0; episode {self.episode} writes {self._episode_dir()}" + \
             (" (paused)" if self.paused else "")
 
@@ -325,3 +479,69 @@ class SolverNode(Node):
     def overrides(**values):
         """parameter_overrides for SolverNode(...) from keyword values (rates__sample for rates.sample)."""
         return settings.parameter_list(**values)
+
+
+class SolverNode(SolverBase, Node):
+    """The plain node: loads its scene and starts stepping when it is built; parameters other than
+    real_time_factor and the rates are read-only."""
+
+    def __init__(self, **node_kwargs):
+        Node.__init__(self, "sph_solver", **node_kwargs)
+        self._setup(read_only=True)
+        self._load()
+        self._start_episode()
+        self._go_live()
+
+
+class ManagedSolverNode(SolverBase, LifecycleNode):
+    """The lifecycle node: configure loads the scene and opens an episode (paused), activate steps it,
+    deactivate pauses it, cleanup closes the episode, shutdown ends the process."""
+
+    def __init__(self, **node_kwargs):
+        LifecycleNode.__init__(self, "sph_solver", **node_kwargs)
+        self._setup(read_only=False)
+        self.paused = True
+
+    def _transition(self, kind, wait=SERVICE_WAIT_S):
+        ok, message = self._request(kind, wait)
+        (self.get_logger().info if ok else self.get_logger().error)(f"{kind}: {message}")
+        return TransitionCallbackReturn.SUCCESS if ok else TransitionCallbackReturn.FAILURE
+
+    def on_configure(self, state):
+        return self._transition("configure", CONFIGURE_WAIT_S)
+
+    def on_activate(self, state):
+        return self._transition("activate")
+
+    def on_deactivate(self, state):
+        return self._transition("deactivate")
+
+    def on_cleanup(self, state):
+        return self._transition("cleanup")
+
+    def on_shutdown(self, state):
+        self.stop_reason = "shut down (lifecycle)"
+        self._wake.set()
+        return TransitionCallbackReturn.SUCCESS
+
+    def _do_configure(self):
+        self._load()
+        self._start_episode()
+        return True, f"scene {self.scene['name']} loaded; episode {self.episode} paused at t = 0"
+
+    def _do_activate(self):
+        self._go_live()
+        self.paused, self._pace_ref = False, None
+        self._rtf.restart()
+        return True, "stepping"
+
+    def _do_deactivate(self):
+        self._live = False
+        self.paused = True
+        return True, "paused" + (f" at t = {self.sim.t:.6g} s" if self.sim is not None else "")
+
+    def _do_cleanup(self):
+        if self.sim is not None:
+            self._end_episode("interrupted", "cleaned up (lifecycle)")
+        self._unload()
+        return True, "episode closed"
