@@ -1,4 +1,8 @@
-"""sph_ros: an ament_python ROS 2 package that also installs with pip (console script `sph-ros`)."""
+"""sph_ros: an ament_python ROS 2 package that also installs with pip.
+
+Only `sph-ros` goes on PATH (bin/ for pip; lib/sph_ros under colcon, see setup.cfg). The node's
+executables `solver` and `controller` are data files in lib/sph_ros, where `ros2 run sph_ros ...`
+finds them, so that pip does not put bare `solver` and `controller` commands on PATH."""
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -19,6 +23,9 @@ setup(
         ("share/" + package_name + "/config/seed", sorted(glob("config/seed/*.yaml"))),
         ("share/" + package_name + "/config/sweeps", sorted(glob("config/sweeps/*.yaml"))),
         ("share/" + package_name + "/config/stability", sorted(glob("config/stability/*.yaml"))),
+        ("share/" + package_name + "/launch", sorted(glob("launch/*.launch.py"))),
+        ("share/" + package_name + "/urdf", sorted(glob("urdf/*.urdf"))),
+        ("lib/" + package_name, ["scripts/solver", "scripts/controller"]),
     ],
     package_data={"sph_ros": ["data/*", "validation/scenes/*.yaml", "validation/data/*"]},
     install_requires=[
@@ -31,8 +38,6 @@ setup(
     entry_points={
         "console_scripts": [
             "sph-ros = sph_ros.cli:main",
-            "solver = sph_ros.node.solver_cli:console_main",
-            "controller = sph_ros.node.controller_cli:console_main",
         ],
     },
 )

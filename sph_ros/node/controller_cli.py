@@ -44,7 +44,7 @@ def main(args):
 
 
 def console_main():
-    """`ros2 run sph_ros controller [--ros-args ...]` (the colcon console script)."""
+    """`ros2 run sph_ros controller [--ros-args ...]` (scripts/controller, installed to lib/sph_ros)."""
     from ..cli import main as cli_main
 
     sys.exit(cli_main(["controller", *sys.argv[1:]]))

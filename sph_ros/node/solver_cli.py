@@ -49,7 +49,7 @@ def main(args):
 
 
 def console_main():
-    """`ros2 run sph_ros solver [--ros-args ...]` (the colcon console script)."""
+    """`ros2 run sph_ros solver [--ros-args ...]` (scripts/solver, installed to lib/sph_ros)."""
     from ..cli import main as cli_main
 
     sys.exit(cli_main(["solver", *sys.argv[1:]]))
