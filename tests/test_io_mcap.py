@@ -37,12 +37,17 @@ def write_all_types(folder, steps=3, **kw):
             log.write("/joint_state", t, m.joint_state(t, ["piston"], [i], [0.0], [0.0]))
             log.write("/float64", t, m.float64(i))
             log.write("/diagnostic_array", t, m.diagnostic_array(t, [("solver", 0, "ok", {"step": str(i)})]))
+            log.write("/fluid_pressure", t, m.fluid_pressure(t, "tank", i))
+            log.write("/marker_array", t, m.marker_array(t, "tank", [
+                {"ns": "box", "id": i, "kind": "CUBE", "rgba": (1, 0, 0, 1), "size": (1, 1, 1)}]))
+            log.write("/tf_message", t, m.tf_message(t, [("world", "sph_world", (i, 0, 0))]))
     return log
 
 
 def check_values(topic, msg, i, t_ns):
     """Works for rosbags and mcap_ros2 message objects alike."""
-    stamp = msg.clock if topic == "/clock" else None if topic == "/float64" else msg.header.stamp
+    stamp = {"/clock": lambda: msg.clock, "/float64": lambda: None, "/marker_array": lambda: msg.markers[0].header.stamp,
+             "/tf_message": lambda: msg.transforms[0].header.stamp}.get(topic, lambda: msg.header.stamp)()
     if stamp is not None:
         assert stamp.sec * 1_000_000_000 + stamp.nanosec == t_ns
     value = {
@@ -50,6 +55,8 @@ def check_values(topic, msg, i, t_ns):
         "/vector3_stamped": lambda: msg.vector.y, "/wrench_stamped": lambda: msg.wrench.torque.z,
         "/joint_state": lambda: msg.position[0], "/diagnostic_array": lambda: int(msg.status[0].values[0].value),
         "/pointcloud2": lambda: np.frombuffer(bytes(msg.data), dtype=np.float32, count=1)[0],
+        "/fluid_pressure": lambda: msg.fluid_pressure, "/marker_array": lambda: msg.markers[0].id,
+        "/tf_message": lambda: msg.transforms[0].transform.translation.x,
     }[topic]()
     assert value == i
 
@@ -82,10 +89,10 @@ def test_mcap_ros2_decoder_reads_every_type(tmp_path):
             check_values(channel.topic, msg, message.sequence, message.log_time)
             order.append((message.log_time, channel.topic))
         assert [t for t, _ in order] == sorted(t for t, _ in order)
-        assert order[:8] == [(100_000_000, f"/{k}") for k in m.TYPES]
+        assert order[:len(m.TYPES)] == [(100_000_000, f"/{k}") for k in m.TYPES]
     with open(log.path, "rb") as f:
         meta = {r.name: r.metadata for r in make_reader(f).iter_metadata()}
-    assert yaml.safe_load(meta["rosbag2"]["serialized_metadata"])["message_count"] == 24
+    assert yaml.safe_load(meta["rosbag2"]["serialized_metadata"])["message_count"] == 3 * len(m.TYPES)
 
 
 def test_metadata_yaml(tmp_path):
@@ -94,7 +101,7 @@ def test_metadata_yaml(tmp_path):
     assert (info["version"], info["storage_identifier"], info["ros_distro"]) == (9, "mcap", "jazzy")
     assert info["relative_file_paths"] == ["run_0.mcap"] == [f["path"] for f in info["files"]]
     assert log.path == tmp_path / "run" / "run_0.mcap"
-    assert info["message_count"] == 24 and info["files"][0]["message_count"] == 24
+    assert info["message_count"] == 3 * len(m.TYPES) == info["files"][0]["message_count"]
     assert info["starting_time"]["nanoseconds_since_epoch"] == 100_000_000
     assert info["duration"]["nanoseconds"] == 200_000_000
     topic = info["topics_with_message_count"][1]
@@ -158,6 +165,29 @@ def test_truncated_file_read_and_recover(tmp_path):
     with AnyReader([folder]) as reader:
         assert {c.topic for c in reader.connections} == {"/f", "/unused"}
         assert [reader.deserialize(r, c.msgtype).data for c, _, r in reader.messages()] == list(range(20))
+
+
+def test_time_origin_gives_log_times_a_date(tmp_path):
+    origin = 1_750_000_000_000_000_000  # 2025-06-15, as the node sets it: the wall-clock time the run started
+    folder = tmp_path / "bag"
+    with Rosbag2Log(folder, chunk_size=1 << 30, time_origin_ns=origin) as log:
+        log.add_topic("/f", m.TYPES["float64"])
+        for i in range(20):
+            log.write("/f", i * 0.5, m.float64(i))
+            if i == 9:
+                log.flush()
+                flushed = log.path.stat().st_size
+    info = yaml.safe_load((folder / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["starting_time"]["nanoseconds_since_epoch"] == origin
+    assert info["duration"]["nanoseconds"] == 19 * 500_000_000
+    with AnyReader([folder]) as reader:
+        assert [t for _, t, _ in reader.messages()] == [origin + i * 500_000_000 for i in range(20)]
+    assert [x.log_time for x in read_messages(folder)] == [i * 500_000_000 for i in range(20)]  # simulated time
+    log.path.write_bytes(log.path.read_bytes()[: flushed + 20])  # a hard kill: the origin (the first record) survives
+    assert recover(folder) == 10
+    assert [x.log_time for x in read_messages(folder)] == [i * 500_000_000 for i in range(10)]
+    info = yaml.safe_load((folder / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["starting_time"]["nanoseconds_since_epoch"] == origin
 
 
 CHILD = textwrap.dedent("""

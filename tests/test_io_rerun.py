@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from sph_ros.io.blueprint import SERIES_ROOTS
+from sph_ros.io import messages as m
+from sph_ros.io.topics import SERIES_ROOTS
 from sph_ros.io.rerun_log import SOLID_RGB, TIMELINE, RerunLog, colormap
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
@@ -77,6 +78,23 @@ def test_rerun_cli_verifies_recording(tmp_path):
     assert verify.returncode == 0, verify.stderr
     stats = subprocess.run([RERUN_CLI, "rrd", "stats", path], env=env, capture_output=True, text=True, timeout=60)
     assert stats.returncode == 0 and "/particles" in stats.stdout and "/wavemaker/piston" in stats.stdout
+
+
+def test_scene_markers_become_static_entities(tmp_path):
+    markers = [{"ns": "tank", "id": 0, "kind": "LINE_LIST", "rgba": (0.5, 0.5, 0.5, 1), "size": (0.01, 0, 0),
+                "points": [(0, 0, 0), (1, 0, 0), (1, 0, 0), (1, 0, 1)]},
+               {"ns": "structures", "id": 0, "kind": "CUBE", "rgba": (1, 0.5, 0, 1), "centre": (1, 0, 0.5),
+                "size": (0.2, 0.1, 0.4)},
+               {"ns": "probes", "id": 0, "kind": "SPHERE_LIST", "rgba": (0, 1, 0, 1), "size": (0.02,) * 3,
+                "points": [(0.5, 0, 0.2)]},
+               {"ns": "slopes", "id": 0, "kind": "TRIANGLE_LIST", "rgba": (1, 1, 0, 1), "size": (1, 1, 1),
+                "points": [(0, 0, 0), (1, 0, 0), (1, 1, 1)]}]
+    with RerunLog(tmp_path / "s.rrd") as log:
+        log.markers(m.decode(m.TYPES["marker_array"], m.marker_array(0.0, "sph_world", markers)).markers)
+    static = {c.entity_path: c for c in chunks(tmp_path / "s.rrd") if c.is_static}
+    assert {"/scene/tank/0", "/scene/structures/0", "/scene/probes/0", "/scene/slopes/0"} <= set(static)
+    box = static["/scene/structures/0"].to_record_batch()
+    assert box.column("Boxes3D:half_sizes")[0].values.to_pylist()[0] == pytest.approx([0.1, 0.05, 0.2])
 
 
 def test_two_recordings_coexist(tmp_path):
