@@ -257,7 +257,7 @@ def _when(topic):
     if topic.subscribed:
         return "subscribed"
     if topic.source == "scene":
-        return "once per episode (latched)"
+        return "once per episode"
     when = f"each {'sample' if SCHEDULE[topic.source] == 'sample' else 'particle frame'} (rates.{SCHEDULE[topic.source]})"
     return when + (f"; live: rates.{topic.rate}" if topic.rate else "")
 
