@@ -1,5 +1,7 @@
 """The solver node in one process, a listener in this one: topics and types, sim-time stamps, bad
-commands, the /sph/ services, and a clean log after SIGTERM. One coarse, paced node for the module."""
+commands and their counts, parameters over the parameter services, the real-time warning, the sph/
+services, and a clean log after SIGTERM. One coarse, paced node for the module."""
+import json
 import math
 import os
 import signal
@@ -24,7 +26,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "config", "wave_flume_deck_2d.yaml")
 # 10 particles per metre of depth (dx = 0.05 m): coarse but a full scene, fast enough to run paced.
 OVERRIDES = ["resolution.dx=0.05", "time.t_end=600"]
-DOMAIN = 10 + (os.getpid() * 7 + 1) % 90
+DOMAIN = 61
 
 
 def stamp(t):
@@ -35,13 +37,39 @@ def clock_times(listener):
     return [stamp(msg.decode(msg.TYPES["clock"], d).clock) for d in listener.messages(tp.CLOCK)]
 
 
+def live_topics(scene):
+    """[(name, type)] the node publishes live (tf2_msgs is not on PyPI: /tf_static is in the log only)."""
+    return [(n, t.type) for n, t, _ in tp.SceneTopics(scene).published() if t.key != "tf_static"]
+
+
+def diagnostics(listener):
+    """The solver's statuses heard so far: [(level, message, {key: value})]."""
+    out = []
+    for d in listener.messages(tp.DIAGNOSTICS):
+        for s in msg.decode(msg.TYPES["diagnostic_array"], d).status:
+            out.append((s.level, s.message, {v.key: v.value for v in s.values}))
+    return out
+
+
+def parameters(listener):
+    from rclpy.parameter_client import AsyncParameterClient
+
+    client = AsyncParameterClient(listener.node, "/sph_solver")
+    assert client.wait_for_services(timeout_sec=30)
+
+    def call(future):
+        listener.wait_until(future.done, 30, "a parameter service answer")
+        return future.result()
+    return client, call
+
+
 @pytest.fixture(scope="module")
 def graph(tmp_path_factory):
     from sph_ros.node.listener import Listener
 
     tmp = tmp_path_factory.mktemp("node_graph")
     params = tmp / "params.yaml"
-    params.write_text("sph_solver:\n  ros__parameters:\n    real_time_factor: 1.0\n"
+    params.write_text("/**:\n  ros__parameters:\n    real_time_factor: 1\n"  # an integer for a double
                       "    rates:\n      particles: 10.0\n      gauges: 10.0\n")
     env = {**os.environ, "ROS_DOMAIN_ID": str(DOMAIN), "PYTHONPATH": ROOT, "RCUTILS_LOGGING_BUFFERED_STREAM": "0"}
     cmd = [sys.executable, "-m", "sph_ros.cli", "solver", "--scene", SCENE, "--out", str(tmp / "run")]
@@ -50,10 +78,10 @@ def graph(tmp_path_factory):
     proc = subprocess.Popen(cmd, env=env, stdout=stderr, stderr=subprocess.STDOUT)
     scene = load_scene(SCENE, OVERRIDES)
     listener = Listener(DOMAIN)
-    for topic, typ in tp.published_topics(scene):
+    for topic, typ in live_topics(scene):
         listener.subscribe(topic, typ)
     try:
-        listener.wait_until(lambda: all(listener.messages(t) for t, _ in tp.published_topics(scene)), 120,
+        listener.wait_until(lambda: all(listener.messages(t) for t, _ in live_topics(scene)), 120,
                             "a message on every topic")
         yield {"proc": proc, "listener": listener, "scene": scene, "out": tmp / "run", "stderr": stderr}
     finally:
@@ -66,8 +94,9 @@ def graph(tmp_path_factory):
 
 def test_every_topic_appears_with_its_type(graph):
     scene, listener = graph["scene"], graph["listener"]
-    expected = dict(tp.published_topics(scene) + tp.command_topics(scene))
+    expected = dict(live_topics(scene) + [(n, t.type) for n, t, _ in tp.SceneTopics(scene).subscribed()])
     assert "/sph/wavemaker/piston/command" in expected and "/sph/structures/deck/wrench" in expected
+    assert "/sph/pressure/bed_g2" in expected and "/sph/scene" in expected
     listener.wait_until(lambda: all(t in listener.topic_types() for t in expected), 30, "every topic in the graph")
     types = listener.topic_types()
     for topic, typ in expected.items():
@@ -80,6 +109,10 @@ def test_every_topic_appears_with_its_type(graph):
 def test_messages_are_stamped_in_simulated_time(graph):
     listener = graph["listener"]
     gauges = [stamp(msg.decode(msg.TYPES["point_stamped"], d).header.stamp) for d in listener.messages("/sph/gauges/g1")]
+    pressure = msg.decode(msg.TYPES["fluid_pressure"], listener.messages("/sph/pressure/bed_g2")[0])
+    assert pressure.header.frame_id == "sph_world" and pressure.fluid_pressure > 101_325.0  # 0.33 m under water
+    wrench = msg.decode(msg.TYPES["wrench_stamped"], listener.messages("/sph/structures/deck/wrench")[0])
+    assert wrench.header.frame_id == "deck"
     clocks = clock_times(listener)  # read second: it holds every sample time of the gauges read before
     assert clocks == sorted(clocks) and clocks[0] < 60.0  # simulated seconds since the start, not wall time
     assert set(gauges) <= set(clocks)
@@ -102,7 +135,7 @@ def test_live_rates_decimate_and_the_log_keeps_every_sample(graph):
 
 def test_bad_commands_are_rejected_and_the_node_keeps_running(graph):
     proc, listener = graph["proc"], graph["listener"]
-    pub = listener.publisher(tp.command_topic("piston"), msg.TYPES["float64"])
+    pub = listener.publisher("/sph/wavemaker/piston/command", msg.TYPES["float64"])
     listener.wait_until(lambda: pub.get_subscription_count() > 0, 30, "the solver subscribed to the command")
     from std_msgs.msg import Float64
 
@@ -114,9 +147,55 @@ def test_bad_commands_are_rejected_and_the_node_keeps_running(graph):
     graph["stderr"].seek(0)
     log = graph["stderr"].read()
     assert "/sph/wavemaker/piston/command rejected" in log and "not finite" in log
+    assert "rejected so far" in log
+    listener.wait_until(lambda: any(v.get("rejected_commands") == "4" for _, _, v in diagnostics(listener)), 30,
+                        "the rejected commands counted in /diagnostics")
+    counted = next(v for _, _, v in diagnostics(listener) if v.get("rejected_commands") == "4")
+    assert counted["rejected_commands.not_finite"] == "3" and counted["rejected_commands.outside_stroke"] == "1"
     stroke = graph["scene"]["wavemakers"][0]["limits"]["stroke"]
-    for d in listener.messages(tp.JOINTS):
+    for d in listener.messages("/sph/wavemaker/joint_states"):
         assert abs(msg.decode(msg.TYPES["joint_state"], d).position[0]) <= stroke
+
+
+def test_parameters_over_the_parameter_services(graph):
+    from rclpy.parameter import Parameter
+
+    from sph_ros.node import settings
+
+    client, call = parameters(graph["listener"])
+    names = set(call(client.list_parameters()).result.names)
+    assert set(settings.PARAMETERS) <= names
+    values = call(client.get_parameters(sorted(settings.PARAMETERS))).values
+    assert len(values) == len(settings.PARAMETERS)  # every one has a value, overrides too
+    got = dict(zip(sorted(settings.PARAMETERS), values))
+    assert got["scene"].string_value == SCENE and got["real_time_factor"].double_value == 1.0  # the integer 1
+    assert list(got["overrides"].string_array_value) == OVERRIDES
+    described = {d.name: d for d in call(client.describe_parameters(["scene", "real_time_factor"])).descriptors}
+    assert described["scene"].read_only and not described["real_time_factor"].read_only
+    assert described["real_time_factor"].floating_point_range[0].from_value == 0.0
+    refused = call(client.set_parameters([Parameter("real_time_factor", value=-1.0)])).results[0]
+    assert not refused.successful and "out of range" in refused.reason
+    refused = call(client.set_parameters([Parameter("scene", value="other.yaml")])).results[0]
+    assert not refused.successful and "read-only" in refused.reason
+    assert call(client.set_parameters([Parameter("rates.gauges", value=25)])).results[0].successful  # an integer
+    assert call(client.get_parameters(["rates.gauges"])).values[0].double_value == 25.0
+
+
+def test_diagnostics_warn_when_the_real_time_factor_is_not_reached(graph):
+    from rclpy.parameter import Parameter
+
+    listener = graph["listener"]
+    client, call = parameters(listener)
+    assert call(client.set_parameters([Parameter("rates.diagnostics", value=0.0),
+                                       Parameter("real_time_factor", value=1000.0)])).results[0].successful
+    try:
+        def warned():
+            return [v for level, text, v in diagnostics(listener)
+                    if level == 1 and "below 90 %" in text and v["real_time_factor_asked"] == "1000"]
+        listener.wait_until(warned, 60, "a WARN on /diagnostics")
+        assert float(warned()[0]["real_time_factor_recent"]) < 900
+    finally:
+        assert call(client.set_parameters([Parameter("real_time_factor", value=1.0)])).results[0].successful
 
 
 def test_pause_resume_reset(graph):
@@ -144,12 +223,20 @@ def test_sigterm_leaves_valid_logs(graph):
     for folder in (graph["out"], graph["out"] / "reset_1"):
         with AnyReader([folder / "log"]) as reader:
             topics = {c.topic: c.msgtype for c in reader.connections}
-            for topic, typ in tp.published_topics(graph["scene"]):
+            published = [(n, t.type) for n, t, _ in tp.SceneTopics(graph["scene"]).published()]
+            for topic, typ in published:
                 assert topics[topic] == typ
             counts = {}
             for conn, _t, raw in reader.messages():
                 reader.deserialize(raw, conn.msgtype)
                 counts[conn.topic] = counts.get(conn.topic, 0) + 1
-            assert all(counts.get(t) for t, _ in tp.published_topics(graph["scene"]))
+            assert all(counts.get(t) for t, _ in published)
+            assert folder != graph["out"] or counts.get("/sph/wavemaker/piston/command", 0) >= 4  # logged too
         assert (folder / "recording.rrd").stat().st_size > 0
-        assert '"verdict": "interrupted"' in (folder / "summary.json").read_text()
+        summary = json.loads((folder / "summary.json").read_text())
+        assert summary["verdict"] == "interrupted"
+    assert summary_of(graph["out"])["rejected_commands"] == {"not_finite": 3, "outside_stroke": 1}
+
+
+def summary_of(folder):
+    return json.loads((folder / "summary.json").read_text())

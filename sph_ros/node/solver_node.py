@@ -80,20 +80,24 @@ class Decimator:
 
 
 class RateMonitor:
-    """The real-time factor achieved over the wall time since its last reading."""
+    """The real-time factor achieved over windows of at least `window` wall seconds: each reading
+    gives the last complete window's (None before the first)."""
 
-    def __init__(self):
-        self.ref = None
+    def __init__(self, window=2.0):
+        self.window = window
+        self.restart()
 
     def restart(self):
-        self.ref = None
+        self.ref, self.value = None, None
 
     def read(self, sim_t):
         now = time.perf_counter()
-        ref, self.ref = self.ref, (now, sim_t)
-        if ref is None or now <= ref[0] or sim_t <= ref[1]:
-            return None
-        return (sim_t - ref[1]) / (now - ref[0])
+        if self.ref is None or sim_t < self.ref[1]:
+            self.ref = (now, sim_t)
+        elif now - self.ref[0] >= self.window:
+            self.value = (sim_t - self.ref[1]) / (now - self.ref[0])
+            self.ref = (now, sim_t)
+        return self.value
 
 
 def rejection_key(value):
@@ -289,8 +293,8 @@ class SolverBase:
                 self._pubs[name].publish(cdr)
 
     def amend_stats(self, sim, stats):
-        """The node's part of /diagnostics: real-time factor asked and achieved (since the last frame;
-        a WARN below RTF_WARN of the asked one), rejected commands by reason."""
+        """The node's part of /diagnostics: real-time factor asked and achieved (over the last window of
+        RateMonitor; a WARN below RTF_WARN of the asked one), rejected commands by reason."""
         asked = self.cfg.real_time_factor
         achieved = self._rtf.read(sim.t) if sim.compile_s is not None else None  # the first step compiles
         stats["real_time_factor_asked"] = asked
