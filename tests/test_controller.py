@@ -12,6 +12,7 @@ import pytest
 from sph_ros.io import messages as msg
 from sph_ros.io import topics as tp
 from sph_ros.io.mcap_log import read_messages
+from sph_ros.measure.sampler import still_level
 from sph_ros.scene import load_scene
 
 pytestmark = pytest.mark.ros
@@ -21,7 +22,7 @@ T_END = 2.4
 # the piston does nothing by itself: every motion comes from the controller's commands
 OVERRIDES = ["resolution.dx=0.04", "wavemakers[0].script={kind: none}"]
 STROKE, PERIOD, RAMP = 0.1, 1.2, 0.3
-DOMAIN = 10 + (os.getpid() * 7 + 2) % 90
+DOMAIN = 63
 
 
 def commanded(t):
@@ -72,14 +73,14 @@ def series(messages, topic):
 
 def test_lockstep_answers_every_control_period(run):
     clocks = series(run["messages"], tp.CLOCK)
-    commands = series(run["messages"], tp.command_topic("piston"))
+    commands = series(run["messages"], "/sph/wavemaker/piston/command")
     assert len(commands) >= len(clocks) - 1
     assert "lockstep: no command" not in run["log"]
 
 
 def test_joint_state_follows_the_command_within_the_limits(run):
     lim = run["scene"]["wavemakers"][0]["limits"]
-    js = series(run["messages"], tp.JOINTS)
+    js = series(run["messages"], "/sph/wavemaker/joint_states")
     t = np.array([s for s, _ in js])
     x = np.array([d.position[0] for _, d in js])
     u = np.array([d.velocity[0] for _, d in js])
@@ -96,9 +97,10 @@ def test_downstream_gauge_responds(run):
     scene = run["scene"]
     depth = scene["fluid"][0]["max"][1]
     x_gauge = next(g["x"] for g in scene["measurements"]["gauges"] if g["name"] == "g1")
-    g1 = series(run["messages"], tp.gauge_topic("g1"))
+    g1 = series(run["messages"], "/sph/gauges/g1")
     t = np.array([s for s, _ in g1])
-    eta = np.array([d.point.z for _, d in g1])
+    still = still_level(scene, next(g for g in scene["measurements"]["gauges"] if g["name"] == "g1"))
+    eta = np.array([d.point.z for _, d in g1]) - still  # the gauge's point is on the surface
     height = piston_wave_height(STROKE, PERIOD, depth)
     # No disturbance outruns the shallow-water speed sqrt(g h): still water there before it arrives
     # (10 % of the linear amplitude allows for the coarse lattice's surface noise).
