@@ -95,6 +95,16 @@ def test_rclpy_deserializes_our_bytes(tmp_path):
         assert w.wrench.torque.z == 6.0 and w.header.frame_id == "box"
         j = deserialize_message(m.joint_state(1.0, ["p"], [1.0], [2.0], [3.0]), JointState)
         assert list(j.velocity) == [2.0]
+        from sensor_msgs.msg import FluidPressure
+        from visualization_msgs.msg import MarkerArray
+        assert deserialize_message(m.fluid_pressure(1.0, "w", 101325.0), FluidPressure).fluid_pressure == 101325.0
+        a = deserialize_message(m.marker_array(0.0, "w", [
+            {"ns": "tank", "id": 3, "kind": "LINE_LIST", "rgba": (1, 0, 0, 1), "size": (0.01, 0, 0),
+             "points": [(0, 0, 0), (1, 2, 3)]},
+            {"ns": "box", "id": 0, "kind": "CUBE", "rgba": (0, 1, 0, 1), "centre": (1, 1, 1), "size": (1, 2, 3)}]),
+            MarkerArray)
+        assert [(k.ns, k.id, k.type) for k in a.markers] == [("tank", 3, 5), ("box", 0, 1)]
+        assert a.markers[0].points[1].z == 3.0 and a.markers[1].scale.y == 2.0 and a.markers[1].pose.orientation.w == 1.0
         print("ok")
     """)
     env = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST", "ROS_LOCALHOST_ONLY": "1",
