@@ -5,7 +5,7 @@ import sys
 import pytest
 
 from sph_ros.cli import main as cli_main
-from sph_ros.io.topics import command_topics, published_topics
+from sph_ros.io.topics import SceneTopics
 from sph_ros.scene import SceneError, load_scene
 
 from conftest import CONFIG
@@ -33,12 +33,12 @@ def test_headless_run_writes_summary(name, tmp_path):
 def test_scene_declares_what_is_built():
     """No wavemaker: no command topic, no joint states; no structure: no wrench; 2D: no 3D kernels."""
     dam = load_scene(CONFIG / "dam_break_2d.yaml")
-    topics = [t for t, _ in published_topics(dam)]
-    assert command_topics(dam) == []
+    topics = [t for t, _, _ in SceneTopics(dam).published()]
+    assert SceneTopics(dam).subscribed() == []
     assert not any("wrench" in t or "wavemaker" in t for t in topics)
-    flume = load_scene(CONFIG / "wave_flume_deck_2d.yaml")
-    assert [t for t, _ in command_topics(flume)] == ["/sph/wavemaker/piston/command"]
-    assert "/sph/structures/deck/wrench" in [t for t, _ in published_topics(flume)]
+    flume = SceneTopics(load_scene(CONFIG / "wave_flume_deck_2d.yaml"))
+    assert [t for t, _, _ in flume.subscribed()] == ["/sph/wavemaker/piston/command"]
+    assert "/sph/structures/deck/wrench" in [t for t, _, _ in flume.published()]
 
 
 def test_2d_run_never_imports_3d_kernels(tmp_path):
