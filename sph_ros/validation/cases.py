@@ -131,7 +131,7 @@ def _piston_wave(scene, records, tracks):
 
 
 # --- large wave over the deck -------------------------------------------------------------------
-DECK_FIT = (0.1, 0.5)  # the front speed is fitted while the front crosses this part of the deck's length
+DECK_FIT = (0.1, 0.5)  # the marks on the deck (share of its length) the front speed is timed between
 
 def _deck_front(scene, solver):
     """Front of the green water: largest x of the fluid above the deck's top over its length."""
@@ -163,30 +163,140 @@ def _passages(x, x1):
 
 
 def _deck(scene, records, tracks):
+    """Front speed of the green water against the dam-break value 2 sqrt(g H0), defined on one physical
+    event in every run: a passage of the front that rises from before the mark at DECK_FIT[0] of the
+    deck's length to the one at DECK_FIT[1] (spray and slugs that do not cross the stretch are not it);
+    of those, the one with the largest H0. Speed = the stretch's length over the time between the two
+    first crossings (interpolated on the track, not a fit to a choice of points); H0 = the largest water
+    height over the deck's front edge, its gauge smoothed over 0.05 s, in the 0.5 s before the front
+    crossed the first mark."""
     g = scene["physics"]["gravity"]
     deck = scene["structures"][0]
     gauge = next(gg for gg in scene["measurements"]["gauges"] if gg["name"] == "deck_front")
     t, eta = mt.series(records, "gauges", "deck_front", 2)
-    over = eta + still_level(scene, gauge) - deck["max"][-1]  # water height over the deck's front edge
+    over = mt.running_mean(t, eta + still_level(scene, gauge) - deck["max"][-1], 0.05)  # water over the edge
     tt = np.array([a for a, _ in tracks])
     xf = np.array([b for _, b in tracks])
     length = deck["max"][0] - deck["min"][0]
     x0, x1 = deck["min"][0] + DECK_FIT[0] * length, deck["min"][0] + DECK_FIT[1] * length
-    best = (-np.inf, float("nan"))  # the passage with the largest H0 is the large wave's
+    best = (-np.inf, float("nan"), float("nan"), float("nan"))  # (H0, speed, t at x0, t at x1)
     for i, k in _passages(xf, x1):
-        near = (t >= tt[i] - 0.5) & (t <= tt[k])
+        if not xf[i] < x0:
+            continue  # this rise began beyond the first mark: not a crossing of the stretch
+        ta = mt.first_crossing(tt[i:k + 1], xf[i:k + 1], x0)
+        tb = mt.first_crossing(tt[i:k + 1], xf[i:k + 1], x1)
+        near = (t >= ta - 0.5) & (t <= ta)
         h0 = float(np.nanmax(over[near])) if near.any() else float("nan")
-        if np.isfinite(h0) and h0 > best[0]:  # fitted from where this rise began, or x0 if it began before
-            best = (h0, mt.linear_speed(tt[i:k + 1], xf[i:k + 1], max(x0, xf[i]), x1))
-    h0, speed = best
+        if np.isfinite(h0) and h0 > best[0] and tb > ta:
+            best = (h0, (x1 - x0) / (tb - ta), ta, tb)
+    h0, speed, ta, tb = best
     dam = ref.ritter_front_speed(g, h0) if h0 > 0 else float("nan")
+    marks = [("crossings of the two marks", [ta, tb], [x0, x1])] if np.isfinite(speed) else []
     return {"errors": {"front_speed_vs_2sqrt_gH0": abs(speed / dam - 1.0)},
             "values": {"front_speed_m_per_s": speed, "H0_m": h0, "dam_break_speed_m_per_s": dam,
+                       "t_first_mark_s": ta, "t_second_mark_s": tb,
                        "overtoppings": len(_overtoppings(xf)), "passages": len(_passages(xf, x1)),
                        "seed_front_speed_m_per_s": 2.99, "seed_dam_break_speed_m_per_s": 2.88},
             "curves": {"xlabel": "t [s]", "ylabel": "x of the green-water front [m]",
                        "lines": [("SPH front on the deck", tt.tolist(), xf.tolist())],
-                       "refs": [("fit window", [tt[0], tt[-1]], [x0, x0]), ("", [tt[0], tt[-1]], [x1, x1])]}}
+                       "refs": [("marks at 10 % and 50 % of the deck", [tt[0], tt[-1]], [x0, x0]),
+                                ("", [tt[0], tt[-1]], [x1, x1])] + marks}}
+
+
+# --- sloshing tank ------------------------------------------------------------------------------
+def _slosh_track(scene, solver):
+    """Total energy (kinetic + potential + internal, J/m) and volume sum m/rho of the fluid."""
+    kin, pot = solver.energy()
+    n = solver.n_fluid
+    return {"energy": kin + pot + solver.elastic_energy(),
+            "volume": float(np.sum(solver.p.mass[:n] / solver.p.rho[:n]))}
+
+
+def _mode_omega(t, eta, omega):
+    """Angular frequency of the sinusoid (with a mean) that fits eta(t) best by least squares, searched
+    within +-30 % of omega and refined by a parabola through the best three."""
+    ws = np.linspace(0.7 * omega, 1.3 * omega, 241)
+    res = []
+    for w in ws:
+        a = np.stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)], axis=1)
+        coef, *_ = np.linalg.lstsq(a, eta, rcond=None)
+        res.append(float(np.sum((eta - a @ coef) ** 2)))
+    k = int(np.clip(np.argmin(res), 1, len(ws) - 2))
+    y0, y1, y2 = res[k - 1], res[k], res[k + 1]
+    den = y0 - 2 * y1 + y2
+    return float(ws[k] + (0.5 * (y0 - y2) / den if den > 0 else 0.0) * (ws[1] - ws[0]))
+
+
+def _sloshing(scene, records, tracks):
+    g = scene["physics"]["gravity"]
+    lo, hi = np.array(scene["tank"]["min"]), np.array(scene["tank"]["max"])
+    length = hi[0] - lo[0]
+    gauges = scene["measurements"]["gauges"]
+    depth = float(np.mean([still_level(scene, gg) for gg in gauges])) - lo[-1]  # the lattice's mean depth
+    k = math.pi / length
+    omega_lin = math.sqrt(g * k * math.tanh(k * depth))  # omega^2 = g k tanh(k h), first mode
+    period_lin = 2 * math.pi / omega_lin
+    omegas, losses, lines = [], [], []
+    for gg in gauges:
+        t, eta = mt.series(records, "gauges", gg["name"], 2)
+        eta = eta + still_level(scene, gg) - lo[-1] - depth  # about the mean level, as linear theory
+        ok = np.isfinite(eta)
+        omegas.append(_mode_omega(t[ok], eta[ok], omega_lin))
+        lines.append((f"gauge x = {gg['x']:.3g} m", t.tolist(), eta.tolist()))
+    period = 2 * math.pi / float(np.mean(omegas))
+    for _, t, eta in lines:  # amplitude of the first mode over each whole period: its decay is the dissipation
+        t, eta = np.array(t), np.array(eta)
+        amps = [mt.harmonic_height(t, eta, period, a, a + period) for a in np.arange(0.0, t[-1] - period, period)]
+        amps = np.array([a for a in amps if np.isfinite(a) and a > 0])
+        if len(amps) >= 2:
+            slope = np.polyfit(np.arange(len(amps)), np.log(amps), 1)[0]  # log amplitude per period
+            losses.append(1.0 - math.exp(2.0 * slope))  # energy ~ amplitude^2
+    te = np.array([a for a, _ in tracks])
+    energy = np.array([b["energy"] for _, b in tracks])
+    volume = np.array([b["volume"] for _, b in tracks])
+    step = max(b["max"][-1] for b in scene["fluid"]) - min(b["max"][-1] for b in scene["fluid"])
+    e_slosh = 0.5 * scene["physics"]["rho0"] * g * (0.5 * step) ** 2 * length  # rho g int eta^2 / 2 dx, 2D
+    a1 = 4.0 * 0.5 * step / math.pi  # first-mode amplitude of a step of half-height a: 4 a / pi
+    tl = np.linspace(0.0, records[-1]["t"], 400)
+    refs = [(f"linear mode 1 at x = {gg['x']:.3g} m", tl.tolist(),
+             (a1 * math.cos(k * (gg["x"] - lo[0])) * np.cos(omega_lin * tl)).tolist()) for gg in gauges]
+    return {"errors": {"period_vs_linear": abs(period / period_lin - 1.0),
+                       "energy_loss_per_period": float(np.mean(losses)) if losses else float("nan"),
+                       "volume_drift": float(np.max(np.abs(volume / volume[0] - 1.0)))},
+            "values": {"period_linear_s": period_lin, "period_s": period, "depth_m": depth,
+                       "energy_rise_over_sloshing_energy": float(np.max(energy - energy[0]) / e_slosh),
+                       "energy_lost_over_sloshing_energy": float((energy[0] - energy[-1]) / e_slosh),
+                       "t_energy_s": float(te[-1])},
+            "curves": {"xlabel": "t [s]", "ylabel": "eta [m]", "lines": lines, "refs": refs}}
+
+
+# --- wall pressure after a dam break ------------------------------------------------------------
+WALL_WINDOW = (0.45, 0.8)  # s: the quasi-static phase, t sqrt(g/H0) = 2.6-4.6: after the impact and the
+# run-up, before the plunging wave comes back (the phase Lobovsky et al. 2014 call quasi-static)
+
+
+def _wall_pressure(scene, records, tracks):
+    rho0, g = scene["physics"]["rho0"], scene["physics"]["gravity"]
+    gauge = scene["measurements"]["gauges"][0]
+    t, eta = mt.series(records, "gauges", gauge["name"], 2)
+    level = eta + still_level(scene, gauge)
+    sel = (t >= WALL_WINDOW[0]) & (t <= WALL_WINDOW[1])
+    errors, values, lines = {}, {}, []
+    names = {"wall_02H": "02H", "wall_bed": "bed"}
+    for pp in scene["measurements"]["pressure_probes"]:
+        _, p = mt.series(records, "pressure_probes", pp["name"])
+        p_ref = rho0 * g * np.maximum(level - pp["point"][-1], 0.0)  # hydrostatics under the local level
+        mean, mean_ref = float(np.nanmean(p[sel])), float(np.nanmean(p_ref[sel]))
+        key = names.get(pp["name"], pp["name"])
+        errors[f"plateau_{key}"] = abs(mean / mean_ref - 1.0)
+        errors[f"noise_{key}"] = float(np.nanstd(p[sel]) / abs(mean))  # sd / mean over the plateau
+        values[f"plateau_{key}_Pa"], values[f"hydrostatic_{key}_Pa"] = mean, mean_ref
+        lines += [(f"p at z = {pp['point'][-1]:.3g} m", t.tolist(), p.tolist()),
+                  (f"rho0 g (eta_w - z), z = {pp['point'][-1]:.3g} m", t.tolist(), p_ref.tolist())]
+    order = ["plateau_02H", "noise_02H", "plateau_bed", "noise_bed"]
+    return {"errors": {k: errors[k] for k in order}, "values": values,
+            "curves": {"xlabel": "t [s]", "ylabel": "p [Pa]", "lines": lines,
+                       "refs": [("plateau window", list(WALL_WINDOW), [0.0, 0.0])]}}
 
 
 # --- Yeh & Petroff ------------------------------------------------------------------------------
@@ -277,6 +387,24 @@ CASES = [
          t_end_quick=0.8, t_end_full=0.8, track=_front, evaluate=_dam_break,
          extra_overrides=lambda dx: [f"tank.max[0]={DAM_TANK}"],
          labels={DAM_L / n: f"L/{n}" for n in (10, 15, 20, 30, 40)}),
+    Case("wall_pressure_2d", "Dam break onto a wall: the quasi-static wall pressure and its noise",
+         SCENES / "wall_pressure_2d.yaml",
+         "hydrostatics under the local water level at the wall, rho0 g (eta_w - z)",
+         {"plateau_02H": f"|mean p / mean rho0 g (eta_w - z) - 1| over {WALL_WINDOW[0]}-{WALL_WINDOW[1]} s, probe on "
+                         "the wall at z = 0.2 H0; eta_w from the gauge 1.4 cm from the wall",
+          "noise_02H": "standard deviation of p over its mean, same window and probe (the acoustic noise)",
+          "plateau_bed": "as plateau_02H, probe at z = 1.2 cm", "noise_bed": "as noise_02H, probe at z = 1.2 cm"},
+         quick=[DAM_L / 12, DAM_L / 16, DAM_L / 20], full=[DAM_L / 20, DAM_L / 30, DAM_L / 40],
+         t_end_quick=WALL_WINDOW[1], t_end_full=WALL_WINDOW[1], evaluate=_wall_pressure,
+         labels={DAM_L / n: f"L/{n}" for n in (12, 16, 20, 30, 40)}),
+    Case("sloshing_2d", "Sloshing tank: first-mode period, dissipation, energy and mass balance",
+         SCENES / "sloshing_2d.yaml", "linear sloshing, omega^2 = g k tanh(k h), k = pi / L (1.18 s)",
+         {"period_vs_linear": "|T / T_linear - 1|, T from the least-squares sinusoid of the gauges at L/6 and 5L/6",
+          "energy_loss_per_period": "share of the first mode's energy lost per period (its amplitude's decay "
+                                    "over whole periods); water's own viscosity would lose ~1e-3",
+          "volume_drift": "largest |sum m/rho / its initial value - 1| (mass is exact; volume moves with Mach^2)"},
+         quick=[0.04, 0.03, 0.025], full=[0.02, 0.014, 0.01], t_end_quick=2.5, t_end_full=4.0,
+         track=_slosh_track, evaluate=_sloshing),
     Case("piston_wave_2d", "Small-amplitude piston waves against Biesel's transfer function",
          SCENES / "piston_wave_2d.yaml", "H/S = 2 (cosh 2kh - 1)/(sinh 2kh + 2kh) = 1.299 (kh = 1.373)",
          {"height_over_stroke": "mean over 3 gauges of |H/S / Biesel - 1|, H = 2 x the amplitude of the "
@@ -286,9 +414,10 @@ CASES = [
     Case("large_wave_deck_2d", "Large wave over a deck: green-water front speed",
          config_dir() / "seed" / "large_wave_deck_2d.yaml",
          "dam-break front speed 2 sqrt(g H0), H0 the largest water height over the deck's front edge",
-         {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U fitted while the front rises across 10-50 % "
-                                      "of the deck, on the passage with the largest H0; the seed's "
-                                      "own: 2.99/2.88 - 1 = 0.038"},
+         {"front_speed_vs_2sqrt_gH0": "|U / 2 sqrt(g H0) - 1|, U = 0.4 deck lengths over the time the front "
+                                      "takes from the mark at 10 % of the deck to the one at 50 % (first "
+                                      "crossings), on the passage across both marks with the largest H0 "
+                                      "(gauge smoothed over 0.05 s); the seed's own: 2.99/2.88 - 1 = 0.038"},
          quick=[0.06, 0.05, 0.04], full=[0.04, 0.03, 0.02], t_end_quick=3.5, t_end_full=3.5,
          seed="front speed 2.99 +/- 0.06 m/s against the dam-break value 2.88 +/- 0.07 m/s",
          track=_deck_front, evaluate=_deck),

@@ -1,5 +1,6 @@
-"""`sph-ros validate [--quick] [--out DIR]`: every case with a reference, at three or more
-resolutions, into DIR/report.md, DIR/results.json and PNG plots."""
+"""`sph-ros validate [--quick] [--out DIR]`: every case with a reference, under both scheme profiles
+(physics.profile seed and modern) at three or more resolutions each, into DIR/report.md,
+DIR/results.json and PNG plots."""
 import datetime
 import os
 import sys
@@ -7,6 +8,7 @@ import time
 from pathlib import Path
 
 from . import report
+from ..scene.profiles import PROFILE_NAMES
 from .cases import CASES, by_name
 from .runner import run_case
 
@@ -17,10 +19,12 @@ def add_arguments(p):
     p.add_argument("--out", default=None, help="output folder (default: runs/validation or runs/validation_quick)")
     p.add_argument("--cases", nargs="+", default=None, metavar="CASE",
                    help=f"only these cases (default: all of {', '.join(c.name for c in CASES)})")
+    p.add_argument("--profiles", nargs="+", default=list(PROFILE_NAMES), choices=PROFILE_NAMES,
+                   help="scheme profiles to run every case under (default: all)")
 
 
-def validate(out, quick, names=None, log=print):
-    """Run the cases; returns the results document written to out/results.json."""
+def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES):
+    """Run the cases under every profile; returns the results document written to out/results.json."""
     cases = by_name(names) if names else CASES
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -28,17 +32,19 @@ def validate(out, quick, names=None, log=print):
     t0 = time.perf_counter()
     rows, curves = [], {}
     for case in cases:
-        for dx in case.quick if quick else case.full:
-            row, cur = run_case(case, dx, out / "runs" / case.name / f"dx_{dx:.5g}", quick)
-            rows.append(row)
-            if cur:
-                curves[case.name] = cur  # the finest resolution run last is the one plotted
-            head = next(iter(case.metrics))
-            log(f"{case.name} {row['label']}: {row['particles']} particles, {row['wall_time_s']:.1f} s, "
-                f"{row['status']}, {head} = {row['errors'].get(head, float('nan')):.4g}"
-                + (f" ({row['reason']})" if row["reason"] else ""))
-    command = "sph-ros validate" + (" --quick" if quick else "") + (f" --cases {' '.join(names)}" if names else "")
-    meta = {"command": command,
+        for profile in profiles:
+            for dx in case.quick if quick else case.full:
+                row, cur = run_case(case, dx, out / "runs" / case.name / profile / f"dx_{dx:.5g}", quick, profile)
+                rows.append(row)
+                if cur:
+                    curves.setdefault(case.name, {})[profile] = cur  # the finest run, last, is plotted
+                head = next(iter(case.metrics))
+                log(f"{case.name} [{profile}] {row['label']}: {row['particles']} particles, "
+                    f"{row['wall_time_s']:.1f} s, {row['status']}, {head} = "
+                    f"{row['errors'].get(head, float('nan')):.4g}" + (f" ({row['reason']})" if row["reason"] else ""))
+    command = ("sph-ros validate" + (" --quick" if quick else "") + (f" --cases {' '.join(names)}" if names else "")
+               + ("" if tuple(profiles) == PROFILE_NAMES else f" --profiles {' '.join(profiles)}"))
+    meta = {"command": command, "profiles": list(profiles),
             "mode": "quick" if quick else "full", "started": started, "total_wall_s": time.perf_counter() - t0,
             "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1))}
     orders = report.summarise(cases, rows)
@@ -51,7 +57,7 @@ def validate(out, quick, names=None, log=print):
 def main(args):
     out = args.out or ("runs/validation_quick" if args.quick else "runs/validation")
     try:
-        res = validate(out, args.quick, args.cases)
+        res = validate(out, args.quick, args.cases, profiles=args.profiles)
     except ValueError as e:
         print(f"sph-ros validate: {e}", file=sys.stderr)
         return 2

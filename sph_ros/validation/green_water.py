@@ -1,7 +1,7 @@
 """Seed case 1 (Cox & Ortega set-up), green water on a fixed deck in 2D: the gauges with and without
 the deck, the velocity profile at x = 8 m and the water on the deck, from two finished headless runs.
-There are no Cox & Ortega data in the reference set (sph_ros/validation/data), so this reports what the runs did, with no
-error against an experiment.
+There are no Cox & Ortega data in the reference set (sph_ros/validation/data), so this reports what
+the runs did, with no error against an experiment.
 
     NUMBA_NUM_THREADS=1 sph-ros run config/seed/green_water_deck_2d.yaml --out runs/gw_deck \\
         --set output.particles_every=0.04

@@ -11,16 +11,18 @@ from ..simulation import Simulation
 QUIET = ["output.mcap=false", "output.rerun=false"]  # the report needs the records, not the log files
 
 
-def run_case(case, dx, out_dir, quick):
-    """Run `case` at spacing dx into out_dir; returns (result row, curves). A run that cannot be set up
-    or that raises comes back as a row with status "failed", its reason and NaN errors."""
+def run_case(case, dx, out_dir, quick, profile):
+    """Run `case` at spacing dx under a scheme profile into out_dir; returns (result row, curves). A run
+    that cannot be set up or that raises comes back as a row with status "failed", its reason and NaN
+    errors."""
     t_end = case.t_end_quick if quick else case.t_end_full
-    overrides = case.overrides(dx) + QUIET + [f"time.t_end={t_end}"]
+    overrides = [f"physics.profile={profile}"] + case.overrides(dx) + QUIET + [f"time.t_end={t_end}"]
     try:
-        return _run(case, dx, out_dir, t_end, overrides)
+        row, curves = _run(case, dx, out_dir, t_end, overrides)
+        return {"profile": profile, **row}, curves
     except Exception as e:  # reported in the table; the other runs go on
         reason = "".join(traceback.format_exception_only(e)).strip()
-        return ({"case": case.name, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"),
+        return ({"case": case.name, "profile": profile, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"),
                  "overrides": overrides, "status": "failed", "reason": reason, "particles": 0, "fluid_particles": 0,
                  "steps": 0, "sim_time_s": 0.0, "wall_time_s": math.nan, "solver_wall_s": math.nan,
                  "compile_s": None, "particle_steps_per_s": None, "threads": None, "out": str(out_dir),
@@ -50,7 +52,7 @@ def _run(case, dx, out_dir, t_end, overrides):
     wall = time.perf_counter() - wall0
     summary = sim.close("unstable" if status != "ok" else None, reason)
     if case.track:
-        (Path(out_dir) / "track.csv").write_text("t,value\n" + "".join(f"{a!r},{b!r}\n" for a, b in tracks))
+        _write_track(Path(out_dir) / "track.csv", tracks)
     if scene["structures"]:
         _write_profiles(Path(out_dir) / "force_profiles.csv", sim.records)
     row = {"case": case.name, "dx": dx, "label": case.labels.get(dx, f"dx = {dx:.4g} m"), "overrides": overrides,
@@ -71,6 +73,14 @@ def _run(case, dx, out_dir, t_end, overrides):
     if "evaluation_error" in ev:
         row["evaluation_error"] = ev["evaluation_error"]
     return row, ev.get("curves")
+
+
+def _write_track(path, tracks):
+    """A case's tracked values, one row per sample: t and one column per value ("value" when a case
+    tracks a single number)."""
+    keys = list(tracks[0][1]) if tracks and isinstance(tracks[0][1], dict) else ["value"]
+    rows = (f"{t!r}," + ",".join(repr(v[k] if isinstance(v, dict) else v) for k in keys) + "\n" for t, v in tracks)
+    path.write_text("t," + ",".join(keys) + "\n" + "".join(rows))
 
 
 def _write_profiles(path, records):
