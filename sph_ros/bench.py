@@ -97,7 +97,8 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
     n = len(pos)
     fluid = ParticleSet(pos=pos, vel=np.repeat(vel_c, m, axis=0), rho=np.repeat(rho_c, m), mass=np.full(n, mass),
                         h=np.full(n, h), kind=np.zeros(n, np.int8), body=np.full(n, -1, np.int32),
-                        normal=np.zeros((n, dim)), area=np.zeros(n), relax=np.zeros(n, np.int8), pos0=pos.copy(),
+                        normal=np.zeros((n, dim)), area=np.zeros(n), depth=np.zeros(n), relax=np.zeros(n, np.int8),
+                        pos0=pos.copy(),
                         pid=np.zeros(n, np.int64))
     allp = ParticleSet.concat([fluid, walls])
     allp.pid = np.arange(allp.n, dtype=np.int64)

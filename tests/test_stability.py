@@ -3,8 +3,8 @@
 The quick suite runs once for the module (about 2 minutes on 2 idle cores). A row must stay stable,
 be caught by the named guard, or be refused at load; its checks (bounds justified in
 sph_ros/stability/cases.py: water hammer U/c0, hydrostatic compression g H / c0^2, the issue's 1%
-of sqrt(g H) for spurious speeds) must hold. Rows with a `known` failure are expected to fail
-until the cause given there is fixed.
+of sqrt(g H) for spurious speeds) must hold. Rows with a `known` failure are strict expected failures:
+when the cause given there is fixed the test fails, so that the fix is seen and the mark removed.
 """
 import json
 
@@ -24,7 +24,7 @@ def rows():
 
 def _case_params():
     for c in CASES:
-        marks = [pytest.mark.xfail(reason=f"known today: {c.known}", strict=False)] if c.known else []
+        marks = [pytest.mark.xfail(reason=f"known today: {c.known}", strict=True)] if c.known else []
         yield pytest.param(c.name, marks=marks, id=c.name)
 
 

@@ -18,7 +18,9 @@ class ParticleSet:
 
     body: index of the wavemaker (PISTON) or structure (STRUCTURE) a particle belongs to, else -1.
     normal: unit normal of a boundary particle pointing into the fluid; area: its tributary area
-    (length in 2D, per unit width) on the wetted face, zero for inner layers.
+    (length in 2D, per unit width) on the wetted face, zero for inner layers; depth: its distance
+    behind the face along the normal (half a spacing for the wetted row), where mDBC puts its ghost
+    node at twice that distance in front (core/mdbc.py).
     """
 
     pos: np.ndarray
@@ -30,11 +32,12 @@ class ParticleSet:
     body: np.ndarray
     normal: np.ndarray
     area: np.ndarray
+    depth: np.ndarray
     relax: np.ndarray  # 1 where the boundary density is relaxed (seed eq. 18), else 0
     pos0: np.ndarray
     pid: np.ndarray
 
-    FIELDS = ("pos", "vel", "rho", "mass", "h", "kind", "body", "normal", "area", "relax", "pos0", "pid")
+    FIELDS = ("pos", "vel", "rho", "mass", "h", "kind", "body", "normal", "area", "depth", "relax", "pos0", "pid")
 
     @property
     def n(self):

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import integrator as itg
+from . import mdbc
 from .kernel import by_name
 from .neighbours import Grid, NeighbourList
 from .penetration import SolidRegions
@@ -35,6 +36,8 @@ class SolverSetup:
     scheme: Scheme = Scheme()  # kernel, delta-SPH variant, tensile correction: compiled per value
     delta: float = 0.0  # delta-SPH coefficient (scheme.diffusion != "none")
     integrator: str = "predictor_corrector"  # core/stepping.py
+    boundary: str = "dbc"  # dynamic boundary particles (seed), or "mdbc" (core/mdbc.py)
+    boundary_velocity: str = "wall"  # mdbc: the wall's own velocity, or "no_slip" / "free_slip" extrapolated
     verlet_steps: int = 40  # Verlet: a first-order step every this many steps
     rho_band: tuple = (0.5, 2.0)  # allowed rho/rho0 before the run is stopped
     skin_factor: float = 0.1  # neighbour skin as a fraction of the largest support radius
@@ -50,6 +53,9 @@ class SolverSetup:
         return Params(alpha=self.alpha, eps_xsph=self.xsph_eps, g=self.g, delta=self.delta, c0=self.c0,
                       rho0=self.rho0, b=self.b, gamma=self.gamma, dp=self.dp,
                       hydro=self.rho0 * self.g / (self.c0 * self.c0))
+
+
+MDBC_DRY = 0.1  # mDBC: a ghost node whose Shepard sum is below this share of a full kernel counts as dry
 
 
 class BlowUp(RuntimeError):
@@ -88,6 +94,9 @@ class Solver:
         self.skin = setup.skin_factor * support
         self.grid = Grid(setup.domain_lo, setup.domain_hi, support + self.skin)
         self.prm = setup.params()
+        # mDBC's ghost-node interpolation is compiled only when the scene asks for it
+        self.ghost = mdbc.build(self.kernel) if setup.boundary == "mdbc" else None
+        self.velocity_mode = mdbc.VELOCITY.index(setup.boundary_velocity)
         self.relaxing = bool(parts.relax.any())
         self.reset()
 
@@ -127,6 +136,7 @@ class Solver:
         self.first_penetration = None  # (t, step, pid, solid name)
         self.guard_scratch = np.zeros((itg.CHUNKS, itg.GUARD_SLOTS + len(self.penetrations_by)), np.int64)
         self.integrator = INTEGRATORS[self.setup.integrator](self)
+        self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
         self._rebuild()
         itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
                      self.prho2, self.csound)
@@ -138,7 +148,8 @@ class Solver:
 
     def _rebuild(self):
         """Sort the particles (and the integrator's per-row arrays) by cell and list their neighbours."""
-        self.n_fluid, nb = self.nl.sort(self.p, self.integrator.carried)
+        rows = self.integrator.carried + ((self.face_rho,) if self.ghost else ())
+        self.n_fluid, nb = self.nl.sort(self.p, rows)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
         self.moved = 0.0
@@ -156,10 +167,30 @@ class Solver:
 
     def _rates(self):
         s, p, nl = self.setup, self.p, self.nl
+        if self.ghost:
+            self._boundary_values()
         itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.prho2, self.csound)
         self.pairs.rates(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.vel, p.rho, p.mass, p.h,
                          self.prho2, self.csound, nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph,
                          self.dtmin)
+        if self.ghost:  # mDBC: the densities of boundary particles with a wet ghost come from it
+            nb = slice(self.n_fluid, self.n_active)
+            self.drho[nb][np.isfinite(self.face_rho[nb])] = 0.0
+
+    def _boundary_values(self):
+        """mDBC: every boundary particle's density (and velocity, if asked) from its ghost node."""
+        p, g, s = self.p, self.grid, self.setup
+        self.ghost(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.mass, p.h, p.normal, p.depth, p.kind, p.body,
+                   self.speed, self.nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, s.rho0,
+                   self.velocity_mode, MDBC_DRY, self.face_rho)
+
+    def face_pressures(self):
+        """mDBC: the pressure (eq. 14) at the face point of every active boundary row (NaN for fluid rows)."""
+        s = self.setup
+        out = np.full(self.n_active, np.nan)
+        face = np.nan_to_num(self.face_rho[self.n_fluid:self.n_active], nan=s.rho0)  # a dry face: no load
+        out[self.n_fluid:] = s.b * ((face / s.rho0) ** s.gamma - 1.0)
+        return out
 
     def time_step_bound(self):
         """CFL number times the smallest force / viscous bound of the last rates (Monaghan 1992)."""

@@ -125,15 +125,22 @@ class Measurements:
         out = self._sums(points, normals)
         return out[:, 2] / np.maximum(out[:, 1], WET_FACE)
 
-    def _particle_loads(self, kind, body):
+    def _particle_loads(self, kind, body, fluid_side=False):
         """Positions r_b (in 3D) and forces F_b = -P_b A_b n_b of a body's wetted-row boundary particles
-        (P_b from face_pressures, A_b their tributary area; N, per metre of width in 2D)."""
+        (A_b their tributary area; N, per metre of width in 2D). P_b: under mDBC the corrected boundary
+        value at the face point x_b + d_b n_b (core/mdbc.py), where the force then acts; else, or with
+        fluid_side=True, the one-sided fluid average of face_pressures at x_b."""
         s = self.solver
         na = s.n_active
         p = s.p
         sel = (p.kind[:na] == kind) & (p.body[:na] == body) & (p.area[:na] > 0)
         pos, nrm = p.pos[:na][sel], p.normal[:na][sel]
-        fb = -(self.face_pressures(pos, nrm) * p.area[:na][sel])[:, None] * nrm
+        if s.ghost is not None and not fluid_side:
+            press = s.face_pressures()[sel]
+            pos = pos + p.depth[:na][sel][:, None] * nrm
+        else:
+            press = self.face_pressures(pos, nrm)
+        fb = -(press * p.area[:na][sel])[:, None] * nrm
         if self.dim == 2:
             return (np.stack([pos[:, 0], np.zeros(len(pos)), pos[:, 1]], axis=1),
                     np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1))
@@ -170,6 +177,9 @@ class Measurements:
             ref = st["reference_point"] or list(0.5 * (np.array(st["min"]) + np.array(st["max"])))
             r, fb = self._particle_loads(STRUCTURE, k)
             rec["structures"][st["name"]] = resultant(r, fb, to3(ref, self.dim))
+            if s.ghost is not None:  # the second estimate: the one-sided fluid average
+                rec.setdefault("structures_fluid_side", {})[st["name"]] = resultant(
+                    *self._particle_loads(STRUCTURE, k, fluid_side=True), to3(ref, self.dim))
             edges = self.profile_edges[k]
             rec["structure_profiles"][st["name"]] = (self.profile_z[k], force_profile(r, fb, edges))
         for k, wm in enumerate(self.wavemakers):

@@ -37,22 +37,23 @@ def _face(origin, tangents, extents, normal, ds, layers):
     pitch = [e / n if e > 0 else ds for e, n in zip(extents, counts)]
     grids = [(np.arange(n) + 0.5) * d for n, d in zip(counts, pitch)]
     uv = np.stack(np.meshgrid(*grids, indexing="ij"), axis=-1).reshape(-1, len(grids))
-    pts, nrm, area = [], [], []
+    pts, nrm, area, depth = [], [], [], []
     for k in range(layers):
         shift = (k % 2) * 0.5 * np.asarray(pitch)
         p = origin + (uv + shift) @ np.asarray(tangents) - (ds * (k + 0.5)) * np.asarray(normal)
         pts.append(p)
         nrm.append(np.tile(normal, (len(p), 1)))
         area.append(np.full(len(p), float(np.prod(pitch)) if k == 0 else 0.0))
-    return np.concatenate(pts), np.concatenate(nrm), np.concatenate(area)
+        depth.append(np.full(len(p), ds * (k + 0.5)))
+    return np.concatenate(pts), np.concatenate(nrm), np.concatenate(area), np.concatenate(depth)
 
 
-def _dedupe(pts, nrm, area, ds):
+def _dedupe(pts, nrm, area, depth, ds):
     """Merge points that fall within the same ds/2 cell (corners of meeting faces): the first one keeps
     its place, and the tributary area vectors A n of the merged points add up, so a corner cell shared
     by two wetted faces carries the area of both (the force sum -P A n then counts each face once)."""
     if not len(pts):
-        return pts, nrm, area
+        return pts, nrm, area, depth
     key = np.floor(pts / (0.5 * ds) + 0.5).astype(np.int64)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     vec = np.zeros((len(first), pts.shape[1]))
@@ -60,7 +61,7 @@ def _dedupe(pts, nrm, area, ds):
     a = np.linalg.norm(vec, axis=1)
     n = np.where(a[:, None] > 0, vec / np.where(a > 0, a, 1.0)[:, None], nrm[first])
     order = np.argsort(first)
-    return pts[first][order], n[order], a[order]
+    return pts[first][order], n[order], a[order], depth[first][order]
 
 
 class _Builder:
@@ -69,12 +70,12 @@ class _Builder:
         self.dim = scene["dimensions"]
         self.dx, self.ds, self.h, self.hb, self.layers = spacing(scene)
         self.lo, self.hi = tank_box(scene)
-        self.parts = []  # (points, normals, areas, kind, body, spacing, relax)
+        self.parts = []  # (points, normals, areas, depths behind the face, kind, body, spacing, relax)
 
     def add(self, faces, kind, body=-1, ds=None, relax=False):
         ds = ds or self.ds
-        p, n, a = (np.concatenate(x) for x in zip(*faces))
-        self.parts.append((*_dedupe(p, n, a, ds=ds), kind, body, ds, relax))
+        p, n, a, d = (np.concatenate(x) for x in zip(*faces))
+        self.parts.append((*_dedupe(p, n, a, d, ds=ds), kind, body, ds, relax))
 
     def faces_2d(self, a, b, normal, ds, extend=0.0):
         """A segment from a to b (2D) with its normal, extended by `extend` at both ends."""
@@ -137,12 +138,12 @@ class _Builder:
                     origin = lo.copy()
                     origin[ax] = side[ax]
                     n = normal_sign * np.eye(self.dim)[ax]
-                    pts, nrm, area = _face(origin, tangents, extents, n, ds, self.layers)
+                    pts, nrm, area, depth = _face(origin, tangents, extents, n, ds, self.layers)
                     inside = np.all((pts >= lo - 1e-9) & (pts <= hi + 1e-9), axis=1)
-                    faces.append((pts[inside], nrm[inside], area[inside]))
+                    faces.append((pts[inside], nrm[inside], area[inside], depth[inside]))
             if not s["hollow"]:
                 core = lattice(lo + 0.5 * ds * self.layers, hi - 0.5 * ds * self.layers, ds, False)
-                faces.append((core, np.zeros_like(core), np.zeros(len(core))))
+                faces.append((core, np.zeros_like(core), np.zeros(len(core)), np.zeros(len(core))))
             self.add(faces, STRUCTURE, k, ds, s["density_relaxation"])
 
     def pistons(self):
@@ -159,8 +160,8 @@ class _Builder:
                 o = np.array([x, self.lo[1], floor - below])
                 e = self.hi - self.lo
                 face = _face(o, [Y, Z], [e[1], e[2] + below], np.eye(3)[0], self.ds, self.layers)
-            pts, nrm, area = face
-            self.add([(pts, nrm, np.where(pts[:, -1] > floor, area, 0.0))], PISTON, k)
+            pts, nrm, area, depth = face
+            self.add([(pts, nrm, np.where(pts[:, -1] > floor, area, 0.0), depth)], PISTON, k)
 
     def fluid(self):
         sc = self.scene
@@ -210,10 +211,10 @@ def build_setup(scene):
     b = c0 * c0 * rho0 / gamma
     groups = []
     fl = bld.fluid()
-    groups.append((fl, np.zeros_like(fl), np.zeros(len(fl)), FLUID, -1, bld.dx, False))
+    groups.append((fl, np.zeros_like(fl), np.zeros(len(fl)), np.zeros(len(fl)), FLUID, -1, bld.dx, False))
     groups += bld.parts
     sets = []
-    for pts, nrm, area, kind, body, ds, relax in groups:
+    for pts, nrm, area, behind, kind, body, ds, relax in groups:
         n = len(pts)
         depth = np.maximum(bld.surface_above(pts) - pts[:, -1], 0.0)
         h = bld.h if kind == FLUID else (scene["resolution"]["boundary_h_over_dx"] or scene["resolution"]["h_over_dx"]) * ds
@@ -222,7 +223,7 @@ def build_setup(scene):
             rho=hydrostatic_density(depth, rho0, g, b, gamma) if g > 0 else np.full(n, rho0),
             mass=np.full(n, rho0 * (bld.dx if kind == FLUID else ds) ** dim), h=np.full(n, h),
             kind=np.full(n, kind, np.int8), body=np.full(n, body, np.int32), normal=nrm.astype(np.float64),
-            area=area.astype(np.float64), relax=np.full(n, 1 if relax else 0, np.int8), pos0=pts.astype(np.float64),
+            area=area.astype(np.float64), depth=behind.astype(np.float64), relax=np.full(n, 1 if relax else 0, np.int8), pos0=pts.astype(np.float64),
             pid=np.zeros(n, np.int64)))
     parts = ParticleSet.concat(sets)
     parts.pid = np.arange(parts.n, dtype=np.int64)
@@ -234,5 +235,6 @@ def build_setup(scene):
         particles=parts, domain_lo=lo, domain_hi=hi, rho0=rho0, g=g, c0=c0, gamma=gamma, alpha=phys["alpha"],
         xsph_eps=phys["xsph_eps"], dp=bld.dx, dt=t["dt"], cfl=t["cfl"], density=phys["density"],
         scheme=scheme_of(scene), delta=phys["density_diffusion"], integrator=t["integrator"],
-        verlet_steps=t["verlet_steps"],
+        verlet_steps=t["verlet_steps"], boundary=scene["boundary"]["method"],
+        boundary_velocity=scene["boundary"]["velocity"],
         rho_band=tuple(scene["guards"]["density_band"]), drives=drives, solids=solid_regions(scene))

@@ -17,13 +17,15 @@ PROFILES = {
              ("physics", "density_diffusion"): 0.0,
              ("physics", "diffusion_variant"): "molteni",
              ("physics", "xsph_eps"): 0.5,
-             ("time", "integrator"): "predictor_corrector"},
+             ("time", "integrator"): "predictor_corrector",
+             ("boundary", "method"): "dbc"},
     "modern": {("resolution", "kernel"): "wendland_c2",
                ("resolution", "h_over_dx"): 1.414,
                ("physics", "density_diffusion"): 0.1,
                ("physics", "diffusion_variant"): "fourtakas",
                ("physics", "xsph_eps"): 0.0,
-               ("time", "integrator"): "symplectic"},
+               ("time", "integrator"): "symplectic",
+               ("boundary", "method"): "dbc"},
 }
 PROFILE_NAMES = tuple(PROFILES)
 

@@ -6,6 +6,7 @@ of sections; `Vec()` a list of floats of the scene's dimension (x, z in 2D; x, y
 import math
 import re
 
+from ..core.mdbc import VELOCITY
 from ..core.scheme import INTEGRATORS
 from .profiles import PROFILE_NAMES
 
@@ -96,6 +97,10 @@ SCHEMA = {
         "integrator": F(str, None, choices=INTEGRATORS, nullable=True),  # null: the profile's
         "verlet_steps": F(int, 40, lo=2, hi=10000),
         "allow_unstable_dt": F(bool, False),
+    },
+    "boundary": {
+        "method": F(str, None, choices=("dbc", "mdbc"), nullable=True),  # null: the profile's
+        "velocity": F(str, "wall", choices=VELOCITY),  # mdbc: the wall's, or extrapolated no-slip / free-slip
     },
     "tank": {"min": Vec(None), "max": Vec(None), "walls": ListOf(F(str, choices=WALLS), default=list(WALLS))},
     "fluid": ListOf({"min": Vec(), "max": Vec()}, min_len=1),

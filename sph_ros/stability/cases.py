@@ -147,10 +147,10 @@ def cases():
                          f"waves of amplitude ~ depth slamming a 2 cm deck 2 cm above still water, deck density "
                          f"relaxation (seed eq. 18) {on}", STABLE, quick=["time.t_end=3.0"], both=[deck % relax],
                          checks=(("penetrations_deck", "<", 1, "no fluid particle passes into the deck"),),
-                         known="the 2 cm deck is a single row of boundary particles at dx = 2 cm and slamming "
-                               "waves push particles into it" + ("" if relax == "false" else
-                               "; relaxed to the density of the water around it, it pushes back no harder than "
-                               "water, and more get in")))
+                         known="" if relax == "false" else
+                         "the 2 cm deck is a single row of boundary particles at dx = 2 cm and slamming waves push "
+                         "particles into it; relaxed to the density of the water around it, it pushes back no harder "
+                         "than water, and more get in"))
     rows.append(Case("deck, stop on penetration", "stabilisers", "wave_flume",
                      "the relaxed deck with guards.max_penetrations = 0: the run stops at the first particle found "
                      "past any face", ("boundary penetration",), quick=["time.t_end=3.0"],

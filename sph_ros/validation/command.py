@@ -21,9 +21,11 @@ def add_arguments(p):
                    help=f"only these cases (default: all of {', '.join(c.name for c in CASES)})")
     p.add_argument("--profiles", nargs="+", default=list(PROFILE_NAMES), choices=PROFILE_NAMES,
                    help="scheme profiles to run every case under (default: all)")
+    p.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", dest="overrides",
+                   help="scene overrides for every run, e.g. boundary.method=mdbc")
 
 
-def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES):
+def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES, overrides=()):
     """Run the cases under every profile; returns the results document written to out/results.json."""
     cases = by_name(names) if names else CASES
     out = Path(out)
@@ -34,7 +36,8 @@ def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES):
     for case in cases:
         for profile in profiles:
             for dx in case.quick if quick else case.full:
-                row, cur = run_case(case, dx, out / "runs" / case.name / profile / f"dx_{dx:.5g}", quick, profile)
+                row, cur = run_case(case, dx, out / "runs" / case.name / profile / f"dx_{dx:.5g}", quick, profile,
+                                    overrides)
                 rows.append(row)
                 if cur:
                     curves.setdefault(case.name, {})[profile] = cur  # the finest run, last, is plotted
@@ -43,7 +46,8 @@ def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES):
                     f"{row['wall_time_s']:.1f} s, {row['status']}, {head} = "
                     f"{row['errors'].get(head, float('nan')):.4g}" + (f" ({row['reason']})" if row["reason"] else ""))
     command = ("sph-ros validate" + (" --quick" if quick else "") + (f" --cases {' '.join(names)}" if names else "")
-               + ("" if tuple(profiles) == PROFILE_NAMES else f" --profiles {' '.join(profiles)}"))
+               + ("" if tuple(profiles) == PROFILE_NAMES else f" --profiles {' '.join(profiles)}")
+               + (f" --set {' '.join(overrides)}" if overrides else ""))
     meta = {"command": command, "profiles": list(profiles),
             "mode": "quick" if quick else "full", "started": started, "total_wall_s": time.perf_counter() - t0,
             "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1))}
@@ -57,7 +61,7 @@ def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES):
 def main(args):
     out = args.out or ("runs/validation_quick" if args.quick else "runs/validation")
     try:
-        res = validate(out, args.quick, args.cases, profiles=args.profiles)
+        res = validate(out, args.quick, args.cases, profiles=args.profiles, overrides=args.overrides)
     except ValueError as e:
         print(f"sph-ros validate: {e}", file=sys.stderr)
         return 2

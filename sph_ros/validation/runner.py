@@ -11,12 +11,12 @@ from ..simulation import Simulation
 QUIET = ["output.mcap=false", "output.rerun=false"]  # the report needs the records, not the log files
 
 
-def run_case(case, dx, out_dir, quick, profile):
+def run_case(case, dx, out_dir, quick, profile, extra=()):
     """Run `case` at spacing dx under a scheme profile into out_dir; returns (result row, curves). A run
     that cannot be set up or that raises comes back as a row with status "failed", its reason and NaN
-    errors."""
+    errors. extra: overrides for this run after the case's own."""
     t_end = case.t_end_quick if quick else case.t_end_full
-    overrides = [f"physics.profile={profile}"] + case.overrides(dx) + QUIET + [f"time.t_end={t_end}"]
+    overrides = [f"physics.profile={profile}"] + case.overrides(dx) + list(extra) + QUIET + [f"time.t_end={t_end}"]
     try:
         row, curves = _run(case, dx, out_dir, t_end, overrides)
         return {"profile": profile, **row}, curves
