@@ -1,0 +1,98 @@
+"""mDBC (core/mdbc.py, English et al. 2022): the ghost-node interpolation against a direct evaluation
+over every fluid particle, and the boundary pressures of a tank at rest against hydrostatics.
+
+The reference is written from the paper's equations with numpy (no cell grid, no blocks): the first-
+order corrected system at the ghost node x_g = x_b + 2 d_b n_b, solved with numpy's solver, the value
+extrapolated back to the particle and to its face, floored at rho0; a ghost node whose Shepard sum is
+under the dry share keeps the particle's dynamic density. Agreement to round-off (1e-9 relative).
+"""
+import numpy as np
+import pytest
+
+from sph_ros.core.kernel import KERNELS
+from sph_ros.core.particles import FLUID, WALL
+from sph_ros.core.solver import MDBC_DRY, Solver
+from sph_ros.scene import load_scene
+from sph_ros.scene.geometry import build_setup
+
+TANK = {"name": "mdbc", "dimensions": 2, "resolution": {"dx": 0.02}, "time": {"t_end": 1.0},
+        "boundary": {"method": "mdbc"},
+        "tank": {"min": [0, 0], "max": [0.8, 0.5]}, "fluid": [{"min": [0, 0], "max": [0.3, 0.3]}]}
+TANK_3D = {"name": "mdbc3", "dimensions": 3, "resolution": {"dx": 0.04}, "time": {"t_end": 1.0},
+           "boundary": {"method": "mdbc"},
+           "tank": {"min": [0, 0, 0], "max": [0.8, 0.3, 0.5]}, "fluid": [{"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]}]}
+
+
+def _reference(s):
+    """(rho_b, face rho_b) of every active boundary row by direct evaluation (NaN face: dry ghost)."""
+    p, nf, na, dim = s.p, s.n_fluid, s.n_active, s.dim
+    kern = KERNELS[s.setup.scheme.kernel]
+    norm = kern.norm(dim)
+    xf, mf, rf, hf = p.pos[:nf], p.mass[:nf], p.rho[:nf], p.h[:nf]
+    rho, face = p.rho[nf:na].copy(), np.full(na - nf, np.nan)
+    for k, b in enumerate(range(nf, na)):
+        xg = p.pos[b] + 2.0 * p.depth[b] * p.normal[b]
+        e = xf - xg
+        r = np.linalg.norm(e, axis=1)
+        q = r / hf
+        near = q < kern.support
+        if not near.any():
+            continue
+        e, r, q, m, v, hj = e[near], r[near], q[near], mf[near], (mf / rf)[near], hf[near]
+        w = norm / hj ** dim * np.array([kern.shape(x) for x in q])
+        dw = norm / hj ** (dim + 1) * np.array([kern.dshape(x) for x in q])
+        grad = -(dw / np.where(r > 0, r, 1.0))[:, None] * e  # grad_g W_gj
+        a = np.zeros((dim + 1, dim + 1))
+        a[0, 0] = (v * w).sum()
+        a[0, 1:] = (v[:, None] * e * w[:, None]).sum(axis=0)
+        a[1:, 0] = (v[:, None] * grad).sum(axis=0)
+        a[1:, 1:] = np.einsum("j,jd,jk->dk", v, grad, e)
+        rhs = np.concatenate([[(m * w).sum()], (m[:, None] * grad).sum(axis=0)])
+        if a[0, 0] < MDBC_DRY:
+            continue
+        try:
+            sol = np.linalg.solve(a, rhs)
+            if np.linalg.cond(a) > 1e12:
+                raise np.linalg.LinAlgError
+            rg, g = sol[0], sol[1:]
+        except np.linalg.LinAlgError:
+            rg, g = rhs[0] / a[0, 0], np.zeros(dim)
+        back = -2.0 * p.depth[b] * p.normal[b] @ g
+        rho[k] = max(rg + back, s.setup.rho0)
+        face[k] = max(rg + 0.5 * back, s.setup.rho0)
+    return rho, face
+
+
+@pytest.mark.parametrize("scene,kernel", [(TANK, "cubic_spline"), (TANK, "wendland_c2"), (TANK_3D, "wendland_c2")])
+def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
+    s = Solver(build_setup(load_scene(scene, [f"resolution.kernel={kernel}"])))
+    for _ in range(30):  # a collapsing column: wet, dry and partly wet ghosts
+        s.step()
+    s._boundary_values()
+    rho, face = _reference(s)
+    nf, na = s.n_fluid, s.n_active
+    wet = np.isfinite(face)
+    assert wet.sum() > 20 and (~wet).sum() > 20
+    np.testing.assert_array_equal(np.isfinite(s.face_rho[nf:na]), wet)
+    np.testing.assert_allclose(s.p.rho[nf:na][wet], rho[wet], rtol=1e-9)
+    np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)
+
+
+def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic():
+    # rho0 g (H - z) at every wetted-row bottom particle away from the corners within 1 % (the issue's
+    # figure; the kernel-corrected interpolation is exact for a linear field), and at the face points
+    # within 2 %: 0.3 s after the start the water still sloshes a little (1.1 % measured there).
+    doc = {**TANK, "fluid": [{"min": [0, 0], "max": [0.8, 0.3]}]}
+    s = Solver(build_setup(load_scene(doc, ["physics.profile=modern"])))
+    while s.t < 0.3:
+        s.step()
+    s._boundary_values()
+    p, na = s.p, s.n_active
+    bottom = (p.kind[:na] == WALL) & (p.area[:na] > 0) & (p.normal[:na, 1] > 0.9)
+    bottom &= (p.pos[:na, 0] > 0.1) & (p.pos[:na, 0] < 0.7)
+    rho0, g, H = 1000.0, 9.81, 0.3
+    exact = rho0 * g * (H - p.pos[:na, 1][bottom])
+    np.testing.assert_allclose(s.pressures()[bottom], exact, rtol=0.01)
+    face_z = (p.pos[:na, 1] + p.depth[:na] * p.normal[:na, 1])[bottom]
+    np.testing.assert_allclose(s.face_pressures()[bottom], rho0 * g * (H - face_z), rtol=0.02)
+    assert not (p.kind[:s.n_fluid] != FLUID).any()
