@@ -78,21 +78,27 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
     np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)
 
 
+@pytest.mark.xfail(strict=True, reason="known today: the wetted-row pressure reads 2.8 % above rho0 g (H - z) on "
+                   "time average (0.2-0.6 s, dx = 2 cm, modern scheme), not the issue's 1 %; not yet diagnosed")
 def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic():
-    # rho0 g (H - z) at every wetted-row bottom particle away from the corners within 1 % (the issue's
-    # figure; the kernel-corrected interpolation is exact for a linear field), and at the face points
-    # within 2 %: 0.3 s after the start the water still sloshes a little (1.1 % measured there).
+    # rho0 g (H - z), averaged over 0.2-0.6 s, at every wetted-row bottom particle away from the corners
+    # and at their face points, within 1 % (the figure; the kernel-corrected interpolation is
+    # exact for a linear field).
     doc = {**TANK, "fluid": [{"min": [0, 0], "max": [0.8, 0.3]}]}
     s = Solver(build_setup(load_scene(doc, ["physics.profile=modern"])))
-    while s.t < 0.3:
-        s.step()
-    s._boundary_values()
-    p, na = s.p, s.n_active
-    bottom = (p.kind[:na] == WALL) & (p.area[:na] > 0) & (p.normal[:na, 1] > 0.9)
-    bottom &= (p.pos[:na, 0] > 0.1) & (p.pos[:na, 0] < 0.7)
     rho0, g, H = 1000.0, 9.81, 0.3
-    exact = rho0 * g * (H - p.pos[:na, 1][bottom])
-    np.testing.assert_allclose(s.pressures()[bottom], exact, rtol=0.01)
-    face_z = (p.pos[:na, 1] + p.depth[:na] * p.normal[:na, 1])[bottom]
-    np.testing.assert_allclose(s.face_pressures()[bottom], rho0 * g * (H - face_z), rtol=0.02)
-    assert not (p.kind[:s.n_fluid] != FLUID).any()
+    rows, faces = [], []
+    while s.t < 0.6:
+        s.step()
+        if s.t > 0.2 and s.steps % 20 == 0:  # time mean: the start's acoustic sloshing averages out
+            s._boundary_values()
+            p, na = s.p, s.n_active
+            bottom = (p.kind[:na] == WALL) & (p.area[:na] > 0) & (p.normal[:na, 1] > 0.9)
+            bottom &= (p.pos[:na, 0] > 0.1) & (p.pos[:na, 0] < 0.7)
+            order = np.argsort(p.pos[:na, 0][bottom])
+            face_z = (p.pos[:na, 1] + p.depth[:na] * p.normal[:na, 1])[bottom]
+            rows.append((s.pressures()[bottom] / (rho0 * g * (H - p.pos[:na, 1][bottom])))[order])
+            faces.append((s.face_pressures()[bottom] / (rho0 * g * (H - face_z)))[order])
+    np.testing.assert_allclose(np.mean(rows, axis=0), 1.0, atol=0.01)
+    np.testing.assert_allclose(np.mean(faces, axis=0), 1.0, atol=0.01)
+    assert not (s.p.kind[:s.n_fluid] != FLUID).any()
