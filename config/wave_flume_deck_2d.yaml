@@ -4,11 +4,13 @@ description: >
   they run up to a fixed deck whose underside is 5 cm above still water and break over it, then
   die on a beach. The deck's wrench, gauges before and after it, and a velocity probe are published.
   Piston: 0.12 m stroke, T = 1.2 s, ramped in with tanh over 1 s; linear wavemaker theory gives
-  waves of about 0.14 m, so crests reach the deck.
+  waves of about 0.14 m, so crests reach the deck. The modern scheme profile (Wendland C2, delta-SPH,
+  symplectic: docs/validation.md) reaches every error threshold of the validation first.
 dimensions: 2
 resolution:
   dx: 0.025
 physics:
+  profile: modern
   alpha: 0.05
 time:
   t_end: 10.0
