@@ -7,7 +7,8 @@ sound (the example's own is 10 sqrt(2 g H) = 62.6 m/s; `sph-ros bench` passes it
 Run with PySPH's interpreter, e.g.
     /tmp/pysph-venv/bin/python benchmarks/pysph_dam_break_2d.py --c0 44.29 --dx 0.005 --max-steps 200 \
         --openmp --disable-output -d /tmp/pysph_out
-Prints one JSON line: particles (fluid, boundary), steps, wall time of the solver loop, simulated time.
+Prints one JSON line: particles (fluid, boundary), steps, wall time of the solver loop, simulated time,
+the last time step (PySPH ramps dt up over its first n_damp = 50 steps).
 """
 import json
 import sys
@@ -57,4 +58,4 @@ if __name__ == "__main__":
     app.run()
     wall = time.perf_counter() - t0
     print(json.dumps({"fluid": app.counts[0], "boundary": app.counts[1], "steps": app.solver.count,
-                      "wall_s": wall, "t": app.solver.t, "c0": db.co}), file=sys.stderr)
+                      "wall_s": wall, "t": app.solver.t, "dt": app.solver.dt, "c0": db.co}), file=sys.stderr)

@@ -184,7 +184,7 @@ def child_case(spec, out, quick, profile):
             "skin_over_support": s.setup.skin_factor, "max_density_error": s.density_error()}
 
 
-# What delta-SPH and the kernel cost: (label, overrides), all on the Verlet integrator.
+# What delta-SPH and the kernel cost: (label, overrides), all on the modern profile's integrator.
 SCHEME_COST = [
     ("cubic spline", ["resolution.kernel=cubic_spline", "physics.density_diffusion=0"]),
     ("cubic spline + delta-SPH Fourtakas 0.1", ["resolution.kernel=cubic_spline", "physics.density_diffusion=0.1",
@@ -197,20 +197,20 @@ SCHEME_COST = [
 
 def child_scheme_cost(spec, out, quick):
     """Time per rate evaluation and per step of each SCHEME_COST variant on one flowing state, 2 threads,
-    timed in turns (round-robin, best of 3 rounds), so that the ratios share the machine's state."""
+    timed in turns (round-robin, best of 5 rounds), so that the ratios share the machine's state."""
     import numba
 
     numba.set_num_threads(2)
     dim, dx_c, k = spec
     solvers = []
     for label, ov in SCHEME_COST:
-        s = _flowing_solver(dim, dx_c, k, out, overrides=["time.integrator=verlet", *ov])
+        s = _flowing_solver(dim, dx_c, k, out, overrides=["physics.profile=modern", *ov])
         for _ in range(10):
             s.step()
         solvers.append((label, s))
     n_rates = 20 if quick else 60
     best = {label: [math.inf, math.inf] for label, _ in SCHEME_COST}
-    for _ in range(3):
+    for _ in range(5):
         for label, s in solvers:
             t0 = time.perf_counter()
             for _ in range(n_rates):
@@ -349,7 +349,9 @@ def _peer(python, dx, steps, threads, c0):
     wall = float(m.group(1))
     return {"dx": dx, "threads": threads, "fluid": info["fluid"], "boundary": info["boundary"], "particles": n,
             "steps": info["steps"], "wall_s": wall, "particle_steps_per_s": info["steps"] * n / wall,
-            "sim_time_s": info["t"], "sim_s_per_wall_s": info["t"] / wall, "c0": info.get("c0")}
+            "sim_time_s": info["t"], "dt_last_s": info["dt"], "c0": info.get("c0"),
+            # at its own steady time step: PySPH ramps dt up over its first 50 steps (n_damp)
+            "sim_s_per_wall_s": info["dt"] * info["steps"] / wall}
 
 
 def _peer_available(python):
@@ -403,7 +405,7 @@ def run_bench(out, quick, peer_python):
         c0 = _scene_c0()
         for dx in sorted({c["dx"] for c in result["cases"] if c["dim"] == 2 and c["k"] in ((2,) if quick else (2, 4))}):
             ours = [c for c in result["cases"] if c["dim"] == 2 and c["dx"] == dx]
-            steps = max(10, int(PARTICLE_STEPS[2] * (0.05 if quick else 0.5) / ours[0]["particles"]))
+            steps = max(60 if quick else 200, int(PARTICLE_STEPS[2] * (0.05 if quick else 0.5) / ours[0]["particles"]))
             for threads in (2, 1):
                 print(f"PySPH dx = {dx:.5g}, {threads} thread(s) ...", flush=True)
                 pr = _peer(peer_python, dx, steps, threads, c0)
@@ -469,8 +471,8 @@ def markdown(r):
         lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
     sc = r["scheme_cost"]
     base = {v["label"]: v for v in sc["variants"]}
-    lines += ["", f"What the kernel and delta-SPH cost (2D dx = {sc['dx']:.4g}, {sc['particles']} particles, Verlet, "
-                  "2 threads, timed in turns, best of 3):", "",
+    lines += ["", f"What the kernel and delta-SPH cost (2D dx = {sc['dx']:.4g}, {sc['particles']} particles, the "
+                  "modern profile otherwise (symplectic, h = sqrt(2) dx), 2 threads, timed in turns, best of 5):", "",
               "| variant | ms per rate evaluation | ms per step | per step against the same kernel without delta-SPH |",
               "| --- | --- | --- | --- |"]
     for v in sc["variants"]:
@@ -484,7 +486,9 @@ def markdown(r):
     else:
         lines += [f"Side by side, same run: {p['code']}, its dam_break_2d example (WCSPH, Wendland quintic, PEC "
                   f"integrator: one rate evaluation per step, adaptive dt from 0.125 h/c0), h and m from dx, c0 = "
-                  f"{p['c0']:.4g} m/s as ours, started from its lattice; ours from the flowing state.", "",
+                  f"{p['c0']:.4g} m/s as ours, started from its lattice; ours from the flowing state. Simulated "
+                  f"time per wall time: PySPH's at its last (steady) time step, as it ramps dt up over its first "
+                  f"50 steps; ours over the timed window.", "",
                   "| dx | threads | PySPH particles | PySPH M particle-steps/s | PySPH simulated s per wall s | "
                   "ours: profile | particles | M particle-steps/s | simulated s per wall s | "
                   "ours / PySPH, particle-steps | ours / PySPH, simulated time |",
