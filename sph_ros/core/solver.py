@@ -156,7 +156,8 @@ class Solver:
 
     def _keep_list_valid(self):
         """After a position update: rebuild once some particle has moved half the skin since the last
-        build, so that every pair closer than 2 h_ij is listed wherever the rates are next evaluated."""
+        build, so that every pair within the kernel's support of each other is listed wherever the rates
+        are next evaluated."""
         moved = math.sqrt(self.bounds.max())
         if self.setup.drives:
             moved = max(moved, itg.displacement_bound(self.n_fluid, self.n_active, self.p.pos, self.nl.pos_built,
