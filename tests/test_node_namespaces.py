@@ -103,8 +103,9 @@ def test_clocks_and_commands_do_not_cross(tanks):
 
 
 def test_each_log_holds_its_own_tank(tanks):
-    for name, proc in tanks["procs"].items():
-        proc.send_signal(signal.SIGTERM)
+    # SIGHUP (a closed terminal) ends a node as SIGTERM does: a clean log and exit code 0
+    for (name, proc), sig in zip(tanks["procs"].items(), (signal.SIGTERM, signal.SIGHUP)):
+        proc.send_signal(sig)
         assert proc.wait(timeout=60) == 0, (tanks["out"] / f"{name}.txt").read_text()
     for name in TANKS:
         topics = {m.topic for m in read_messages(tanks["out"] / name / "log")}

@@ -16,7 +16,7 @@ and logged, so the node and the headless `sph-ros run` share one pipeline and le
   1 after a blow-up), otherwise it stays up and sph/reset starts a new episode.
 - sph/reset closes the current episode and starts the scene again at t = 0 (/clock jumps back, as
   in other robotics simulators); episode n >= 1 writes to <out_dir>/reset_<n>/.
-- SIGINT and SIGTERM close the log and the recording cleanly and exit with code 0.
+- SIGINT, SIGTERM and SIGHUP close the log and the recording cleanly and exit with code 0.
 - The managed node (`--managed`, a lifecycle node): configure loads the scene and opens an episode,
   activate steps it, deactivate pauses it, cleanup closes it; its parameters can change while it is
   unconfigured.
@@ -325,7 +325,7 @@ class SolverBase:
         spinner.start()
         handlers = {}
         if threading.current_thread() is threading.main_thread():
-            handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+            handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
         try:
             while self.stop_reason is None:
                 self._serve_requests()
