@@ -22,6 +22,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .digest import SOURCES_DIGEST
 from .kernel import dshape_of, shape_of
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
@@ -66,6 +67,7 @@ def build(kernel):
     if kernel.name in _CACHE:
         return _CACHE[kernel.name]
     kid, norms, support2 = kernel.kid, kernel.norms, kernel.support * kernel.support
+    digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, fastmath=True, cache=True)
     def ghost_values(n_fluid, n_active, pos, vel, rho, mass, h, normal, depth, kind, body, speed, start, origin,
@@ -76,6 +78,8 @@ def build(kernel):
         and the particle keeps its dynamic-boundary density (continuity, as DBC), so the corners and the
         covered faces where no water reaches the ghost still push back. The wall velocity is the
         piston's speed along x for piston particles (kind 2), else zero."""
+        if digest == 0:  # never: keeps the sources' digest in this closure's cache key
+            return
         dim = pos.shape[1]
         nd = dim + 1
         nb = n_active - n_fluid

@@ -18,6 +18,7 @@ from types import SimpleNamespace
 
 from numba import njit, prange
 
+from .digest import SOURCES_DIGEST
 from .kernel import by_name, shape_of
 from .terms import boundary_pair_factors, constants, fluid_pair_factors
 
@@ -111,12 +112,15 @@ def build(scheme):
     kid, diff, tens = constants(scheme)
     norm = kern.norm(3)
     support2 = kern.support * kern.support
+    digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, fastmath=True, cache=True)
     def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
               acc, drho, xsph, dtmin):
         """acc, drho and the XSPH velocity of every fluid particle, drho of every boundary particle, and the
         per-particle time-step bound dtmin; prm is a Params record (core/scheme.py)."""
+        if digest == 0:  # never: keeps the sources' digest in this closure's cache key
+            return
         eps, g = prm.eps_xsph, prm.g
         for i in prange(n_active):
             for d in range(3):
@@ -144,6 +148,8 @@ def build(scheme):
     def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, nbr, num, den):
         """num = sum m_j W_ij, den = sum m_j/rho_j W_ij (eqs. 12, 18): over all neighbours and the particle
         itself for fluid rows, over the fluid neighbours only for boundary rows."""
+        if digest == 0:  # never (see rates)
+            return
         for i in prange(n_active):
             w0 = norm / (h[i] * h[i] * h[i]) * shape_of(kid, 0.0) if i < n_fluid else 0.0
             num[i] = mass[i] * w0

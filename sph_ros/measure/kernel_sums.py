@@ -3,6 +3,7 @@ import math
 
 from numba import njit
 
+from ..core.digest import SOURCES_DIGEST
 from ..core.kernel import shape_of
 
 _CACHE = {}
@@ -16,6 +17,7 @@ def point_sums_of(kernel):
     kid = kernel.kid
     norms = kernel.norms
     support2 = kernel.support * kernel.support
+    digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(cache=True)
     def point_sums(points, normals, pos, vel, rho, press, mass, h, start, origin, inv_cell, shape, strides, offsets,
@@ -24,6 +26,8 @@ def point_sums_of(kernel):
         out[:, 3:3+dim] = sum m/rho v W. Fluid only (the first block of the cell-sorted particles).
         When `normals` has a row per point, only fluid in front of the point, (x_j - x) . n > 0, counts
         (the water a boundary face sees, not the water behind a thin wall)."""
+        if digest == 0:  # never: keeps the sources' digest in this closure's cache key
+            return
         dim = pos.shape[1]
         sided = normals.shape[0] == points.shape[0]
         for p in range(points.shape[0]):
