@@ -79,7 +79,9 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
 
 
 @pytest.mark.xfail(strict=True, reason="known today: the wetted-row pressure reads 2.8 % above rho0 g (H - z) on "
-                   "time average (0.2-0.6 s, dx = 2 cm, modern scheme), not the issue's 1 %; not yet diagnosed")
+                   "time average (0.2-0.6 s, modern scheme) at dx = 2 cm and at 1 cm, not the issue's 1 %; the dynamic "
+                   "boundary reads the same +2.6-2.9 %: the water's own discrete equilibrium with this kernel and "
+                   "h/dx, not the ghost interpolation (which is exact at t = 0)")
 def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic():
     # rho0 g (H - z), averaged over 0.2-0.6 s, at every wetted-row bottom particle away from the corners
     # and at their face points, within 1 % (the figure; the kernel-corrected interpolation is
