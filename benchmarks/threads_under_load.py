@@ -3,8 +3,8 @@
     python benchmarks/threads_under_load.py [--scene config/wave_flume_deck_2d.yaml] [--steps 400]
 
 For each load L in 0, 1, 2 (L busy-looping processes started beside it) and each variant (threading
-layer omp with GNU OpenMP's default spinning wait, omp with OMP_WAIT_POLICY=PASSIVE, workqueue; 1 and
-2 threads), one child process builds the scene, warms up, and times `--steps` solver steps. Variants
+layer omp with GNU OpenMP's default spinning wait, with OMP_WAIT_POLICY=PASSIVE, with GOMP_SPINCOUNT
+10^4 and 10^5; workqueue; 1 and 2 threads), one child process builds the scene, warms up, and times `--steps` solver steps. Variants
 run in turns within each load level, and each is run twice (best kept), so that their ratios share the
 machine's state. Prints one table: steps per second, and the ratio to the same variant at load 0.
 """
@@ -37,6 +37,8 @@ print(json.dumps({"steps_per_s": n / wall, "particles": s.n_active, "layer": num
 VARIANTS = {  # label -> (extra environment, threads)
     "omp 2T": ({"NUMBA_THREADING_LAYER": "omp"}, 2),
     "omp passive 2T": ({"NUMBA_THREADING_LAYER": "omp", "OMP_WAIT_POLICY": "PASSIVE"}, 2),
+    "omp spin 1e4 2T": ({"NUMBA_THREADING_LAYER": "omp", "GOMP_SPINCOUNT": "10000"}, 2),
+    "omp spin 1e5 2T": ({"NUMBA_THREADING_LAYER": "omp", "GOMP_SPINCOUNT": "100000"}, 2),
     "workqueue 2T": ({"NUMBA_THREADING_LAYER": "workqueue"}, 2),
     "omp 1T": ({"NUMBA_THREADING_LAYER": "omp"}, 1),
 }
