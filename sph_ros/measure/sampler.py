@@ -24,10 +24,10 @@ def still_level(scene, g):
     """Still-water level at gauge g, the zero of its elevation: the top of the water the lattice actually
     fills over it at t = 0 (whole rows of dx from the block's foot, which is the block's top when its
     height is a multiple of dx), else the floor."""
-    dx = scene["resolution"]["dx"]
-    over = [b for b in scene["fluid"] if b["min"][0] <= g["x"] <= b["max"][0]
-            and (scene["dimensions"] == 2 or b["min"][1] <= g["y"] <= b["max"][1])]
-    levels = [b["min"][-1] + dx * np.floor((b["max"][-1] - b["min"][-1]) / dx + 1e-9) for b in over]
+    dx = scene.resolution.dx
+    over = [b for b in scene.fluid if b.min[0] <= g.x <= b.max[0]
+            and (scene.dimensions == 2 or b.min[1] <= g.y <= b.max[1])]
+    levels = [b.min[-1] + dx * np.floor((b.max[-1] - b.min[-1]) / dx + 1e-9) for b in over]
     return max(levels, default=tank_box(scene)[0][-1])
 
 
@@ -47,18 +47,22 @@ def force_profile(r, fb, edges):
 class Measurements:
     def __init__(self, scene, solver):
         self.scene, self.solver = scene, solver
-        self.dim = scene["dimensions"]
-        m = scene["measurements"]
-        self.gauges = m["gauges"]
-        self.probes = m["probes"]
-        self.pressure_probes = m["pressure_probes"]
-        self.structures = scene["structures"]
-        self.wavemakers = scene["wavemakers"]
+        self.dim = scene.dimensions
+        m = scene.measurements
+        self.gauges = m.gauges
+        self.probes = m.probes
+        self.pressure_probes = m.pressure_probes
+        self.structures = scene.structures
+        self.wavemakers = scene.wavemakers
         dx, self.ds, h, hb, layers = spacing(scene)
         self.h = h
         lo, hi = tank_box(scene)
         self.floor, self.top = lo[-1], hi[-1]
-        self.still = {g["name"]: still_level(scene, g) for g in self.gauges}
+        self.still = {g.name: still_level(scene, g) for g in self.gauges}
+        self.gauge_points = [(g.name, g.x, g.y) for g in self.gauges]
+        self.probe_points = np.array([p.point for p in self.probes], float).reshape(-1, self.dim)
+        self.pressure_points = np.array([p.point for p in self.pressure_probes], float).reshape(-1, self.dim)
+        self.references = [to3(st.reference_point or st.centre(), self.dim) for st in self.structures]
         self.profile_edges = [self.profile_bins(k) for k in range(len(self.structures))]
         self.profile_z = [0.5 * (e[1:] + e[:-1]) for e in self.profile_edges]  # bin centres
 
@@ -75,7 +79,7 @@ class Measurements:
     def surface(self, x, y=0.0):
         """Highest z where the kernel mass sum (eq. 23) reaches rho0/2, located by a scan at h/2 from the
         top and bisection to h/100; the floor when the gauge is dry."""
-        rho_half = 0.5 * self.scene["physics"]["rho0"]
+        rho_half = 0.5 * self.scene.physics.rho0
         zs = np.arange(self.top + 2 * self.h, self.floor, -0.5 * self.h)
         col = self._column(x, y, zs)
         wet = np.nonzero(self._sums(col)[:, 0] >= rho_half)[0]
@@ -149,8 +153,8 @@ class Measurements:
         round(height / spacing) equal bins (its own boundary spacing, so each row of a vertical face
         sits at a bin's centre)."""
         st = self.structures[k]
-        z0, z1 = st["min"][-1], st["max"][-1]
-        n = max(1, int(round((z1 - z0) / (st["dx"] or self.ds))))
+        z0, z1 = st.z_range()
+        n = max(1, int(round((z1 - z0) / st.spacing(self.ds))))
         return z0 + (z1 - z0) * np.arange(n + 1) / n
 
     def sample(self):
@@ -158,21 +162,22 @@ class Measurements:
         s = self.solver
         rec = {"t": s.t, "gauges": {}, "probes": {}, "pressure_probes": {}, "structures": {},
                "structure_profiles": {}, "wavemakers": {}}
-        for g in self.gauges:
-            rec["gauges"][g["name"]] = (g["x"], g["y"], self.surface(g["x"], g["y"]) - self.still[g["name"]])
-        vel, _ = self.probe_values(np.array([p["point"] for p in self.probes]).reshape(-1, self.dim))
-        for k, pr in enumerate(self.probes):
-            rec["probes"][pr["name"]] = to3(vel[k], self.dim)
-        _, press = self.probe_values(np.array([p["point"] for p in self.pressure_probes]).reshape(-1, self.dim))
-        for k, pr in enumerate(self.pressure_probes):
-            rec["pressure_probes"][pr["name"]] = float(press[k])
+        for name, x, y in self.gauge_points:
+            rec["gauges"][name] = (x, y, self.surface(x, y) - self.still[name])
+        if len(self.probes):
+            vel, _ = self.probe_values(self.probe_points)
+            for k, pr in enumerate(self.probes):
+                rec["probes"][pr.name] = to3(vel[k], self.dim)
+        if len(self.pressure_probes):
+            _, press = self.probe_values(self.pressure_points)
+            for k, pr in enumerate(self.pressure_probes):
+                rec["pressure_probes"][pr.name] = float(press[k])
         for k, st in enumerate(self.structures):
-            ref = st["reference_point"] or list(0.5 * (np.array(st["min"]) + np.array(st["max"])))
             r, fb = self._particle_loads(STRUCTURE, k)
-            rec["structures"][st["name"]] = resultant(r, fb, to3(ref, self.dim))
+            rec["structures"][st.name] = resultant(r, fb, self.references[k])
             edges = self.profile_edges[k]
-            rec["structure_profiles"][st["name"]] = (self.profile_z[k], force_profile(r, fb, edges))
+            rec["structure_profiles"][st.name] = (self.profile_z[k], force_profile(r, fb, edges))
         for k, wm in enumerate(self.wavemakers):
             force, _ = self.body_loads(PISTON, k, np.zeros(3))
-            rec["wavemakers"][wm["name"]] = (float(s.disp[k]), float(s.speed[k]), float(force[0]))
+            rec["wavemakers"][wm.name] = (float(s.disp[k]), float(s.speed[k]), float(force[0]))
         return rec

@@ -1,74 +1,58 @@
 """Quantities every part of the program derives the same way from a validated scene."""
-import math
-
 import numpy as np
 
 from ..core.eos import seed_c0
 
-BYTES_PER_PARTICLE = {2: 1050, 3: 1150}  # peak resident set per particle, measured at 300k-400k
-
 
 def spacing(scene):
     """(dx, boundary dx, h fluid, h boundary, boundary layers)."""
-    r = scene["resolution"]
-    dx = r["dx"]
-    ds = r["boundary_dx"] or dx
-    h = r["h_over_dx"] * dx
-    hb = (r["boundary_h_over_dx"] or r["h_over_dx"]) * ds
-    return dx, ds, h, hb, r["boundary_layers"]
+    r = scene.resolution
+    dx = r.dx
+    ds = r.boundary_dx or dx
+    h = r.h_over_dx * dx
+    hb = (r.boundary_h_over_dx or r.h_over_dx) * ds
+    return dx, ds, h, hb, r.boundary_layers
+
+
+def boundary_h(scene, ds):
+    """Smoothing length of boundary particles laid at spacing ds."""
+    r = scene.resolution
+    return (r.boundary_h_over_dx or r.h_over_dx) * ds
 
 
 def tank_box(scene):
-    t = scene["tank"]
-    return np.array(t["min"]), np.array(t["max"])
+    return np.array(scene.tank.min, float), np.array(scene.tank.max, float)
 
 
 def domain_box(scene):
     """The region particles may occupy; a fluid particle outside it is removed from the run."""
-    d = scene["domain"]
-    if d["min"] is not None and d["max"] is not None:
-        return np.array(d["min"]), np.array(d["max"])
+    d = scene.domain
+    if d.min is not None and d.max is not None:
+        return np.array(d.min, float), np.array(d.max, float)
     lo, hi = tank_box(scene)
     dx, ds, h, hb, layers = spacing(scene)
     pad = layers * ds + 2.0 * max(h, hb)
+    height = hi[-1] - lo[-1]
     lo, hi = lo - pad, hi + pad
-    hi[-1] += 0.5 * (tank_box(scene)[1][-1] - tank_box(scene)[0][-1])
+    hi[-1] += 0.5 * height
     return lo, hi
 
 
 def water_depth(scene):
     """Reference depth H: the scene's, or the tallest water block above the tank floor."""
-    ref = scene["physics"]["reference_depth"]
+    ref = scene.physics.reference_depth
     if ref:
         return ref
-    floor = scene["tank"]["min"][-1]
-    return max(b["max"][-1] - floor for b in scene["fluid"])
+    floor = scene.tank.min[-1]
+    return max(b.max[-1] - floor for b in scene.fluid)
 
 
 def sound_speed(scene):
-    p = scene["physics"]
-    return p["c0"] or seed_c0(p["gravity"], water_depth(scene), p["c0_factor"])
+    p = scene.physics
+    return p.c0 or seed_c0(p.gravity, water_depth(scene), p.c0_factor)
 
 
 def stable_dt_limit(scene, cfl_max=0.4):
     """Largest fixed dt that the acoustic (CFL) criterion allows before the run starts: cfl h / c0."""
     dx, ds, h, hb, layers = spacing(scene)
     return cfl_max * h / sound_speed(scene)
-
-
-def estimate_particles(scene):
-    """Rough (fluid, boundary) particle counts, for the memory check before anything is built."""
-    dim = scene["dimensions"]
-    dx, ds, h, hb, layers = spacing(scene)
-    fluid = sum(float(np.prod(np.array(b["max"]) - np.array(b["min"]))) for b in scene["fluid"]) / dx ** dim
-    lo, hi = tank_box(scene)
-    ext = hi - lo
-    if dim == 2:
-        surface = ext[0] + 2 * ext[1]
-    else:
-        surface = ext[0] * ext[1] + 2 * ext[2] * (ext[0] + ext[1])
-    for s in scene["structures"]:
-        e = np.array(s["max"]) - np.array(s["min"])
-        surface += 2 * (e.sum() if dim == 2 else e[0] * e[1] + e[1] * e[2] + e[0] * e[2])
-    boundary = surface / ds ** (dim - 1) * layers
-    return int(math.ceil(fluid)), int(math.ceil(boundary))

@@ -11,13 +11,17 @@ _FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 
 class F:
-    def __init__(self, typ, default=REQUIRED, lo=None, hi=None, lo_open=False, choices=None, nullable=False):
+    def __init__(self, typ, default=REQUIRED, lo=None, hi=None, lo_open=False, choices=None, nullable=False,
+                 pattern=None, pattern_help=None):
         self.typ, self.default, self.lo, self.hi = typ, default, lo, hi
         self.lo_open, self.choices, self.nullable = lo_open, choices, nullable
+        self.pattern, self.pattern_help = pattern, pattern_help  # a str field's grammar (re.fullmatch)
 
     def allowed(self):
         if self.choices:
             return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.pattern_help:
+            return self.pattern_help
         lo = "-inf" if self.lo is None else f"{self.lo:g}"
         hi = "inf" if self.hi is None else f"{self.hi:g}"
         name = {float: "a number", int: "an integer", bool: "true or false", str: "a string"}[self.typ]
@@ -27,23 +31,30 @@ class F:
 
 
 class Vec:
-    """A point or extent in the scene's dimension; `n` fixes the length (2 for a 2D-only field)."""
+    """A point or extent in the scene's dimension; `n` fixes the length (2 for a 2D-only field), `axes`
+    names its components when they are not the scene's (x, z in 2D; x, y, z in 3D)."""
 
-    def __init__(self, default=REQUIRED, n=None):
-        self.default, self.n = default, n
+    def __init__(self, default=REQUIRED, n=None, axes=None):
+        self.default, self.n, self.axes = default, n, axes
+
+    def axes_for(self, dim):
+        return self.axes or ("x, z" if (self.n or dim) == 2 else "x, y, z")
+
+
+MAX_ITEMS = 1000  # entries of any list: a check may compare them pairwise, and each costs every sample
 
 
 class ListOf:
-    def __init__(self, item, min_len=0, default=None):
-        self.item, self.min_len = item, min_len
+    def __init__(self, item, min_len=0, default=None, max_len=MAX_ITEMS):
+        self.item, self.min_len, self.max_len = item, min_len, max_len
         self.default = [] if default is None else default
 
 
 class OneOf:
-    """A section chosen by its `kind` field."""
+    """A section chosen by its `kind` field (`default_kind` when the field is left out)."""
 
-    def __init__(self, variants, default=REQUIRED):
-        self.variants, self.default = variants, default
+    def __init__(self, variants, default=REQUIRED, default_kind=None):
+        self.variants, self.default, self.default_kind = variants, default, default_kind
 
 
 POS = dict(lo=0.0, lo_open=True)
@@ -55,7 +66,31 @@ SCRIPTS = {
     "solitary": {"height": F(float, **POS, hi=100.0), "delay": F(float, 0.0, lo=0.0)},
 }
 WALLS = ("bottom", "left", "right", "front", "back")  # front/back (y faces) exist in 3D only
-NAMED_POINT = {"name": F(str), "point": Vec()}
+# Gauge, probe, structure and wavemaker names become ROS topic names (/sph/gauges/<name>, ...): the ROS 2
+# grammar (ASCII letters, digits and _, not starting with a digit), without a leading _ (a hidden topic).
+NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}")
+NAME_HELP = ("use letters, digits and _ (ASCII, starting with a letter, at most 64 characters): "
+             "it names a ROS topic")
+
+
+def TopicName():  # noqa: N802 (a field constructor, like F)
+    return F(str, pattern=NAME, pattern_help=NAME_HELP)
+
+
+NAMED_POINT = {"name": TopicName(), "point": Vec()}
+STRUCTURE = {  # the fields every kind of structure has
+    "name": TopicName(),
+    "hollow": F(bool, True),
+    "dx": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
+    "reference_point": Vec(None),
+    "density_relaxation": F(bool, False),
+}
+STRUCTURES = {
+    "box": {**STRUCTURE, "min": Vec(), "max": Vec()},
+    # a vertical circular cylinder (a pile, a column): axis through `center` (x, y), from z = bottom to top
+    "cylinder": {**STRUCTURE, "center": Vec(n=2, axes="x, y"), "radius": F(float, lo=0.0, lo_open=True, hi=1e3),
+                 "bottom": F(float), "top": F(float)},
+}
 
 SCHEMA = {
     "name": F(str),
@@ -94,17 +129,9 @@ SCHEMA = {
     "tank": {"min": Vec(None), "max": Vec(None), "walls": ListOf(F(str, choices=WALLS), default=list(WALLS))},
     "fluid": ListOf({"min": Vec(), "max": Vec()}, min_len=1),
     "slopes": ListOf({"start": Vec(n=2), "end": Vec(n=2)}),
-    "structures": ListOf({
-        "name": F(str),
-        "kind": F(str, "box", choices=("box",)),
-        "min": Vec(), "max": Vec(),
-        "hollow": F(bool, True),
-        "dx": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
-        "reference_point": Vec(None),
-        "density_relaxation": F(bool, False),
-    }),
+    "structures": ListOf(OneOf(STRUCTURES, default_kind="box")),
     "wavemakers": ListOf({
-        "name": F(str),
+        "name": TopicName(),
         "x": F(float),
         "script": OneOf(SCRIPTS, default={"kind": "none"}),
         "limits": {"stroke": F(float, **POS, hi=100.0), "velocity": F(float, 2.0, **POS, hi=100.0),
@@ -112,13 +139,13 @@ SCHEMA = {
         "command": {"timeout": F(float, 1.0, **POS), "fallback": F(str, "hold", choices=("hold", "script"))},
     }),
     "measurements": {
-        "gauges": ListOf({"name": F(str), "x": F(float), "y": F(float, 0.0)}),
+        "gauges": ListOf({"name": TopicName(), "x": F(float), "y": F(float, 0.0)}),
         "probes": ListOf(NAMED_POINT),
         "pressure_probes": ListOf(NAMED_POINT),
     },
     "output": {
-        "sample_every": F(float, 0.01, **POS),
-        "particles_every": F(float, 0.05, **POS),
+        "sample_every": F(float, 0.01, lo=1e-9, hi=1e6),  # the log stamps whole nanoseconds
+        "particles_every": F(float, 0.05, lo=1e-9, hi=1e6),
         "include_boundary": F(bool, False),
         "mcap": F(bool, True),
         "rerun": F(bool, True),
@@ -177,15 +204,20 @@ def _list(doc, spec, path, dim, problems):
         return []
     if len(doc) < spec.min_len:
         problems.append((path, f"needs at least {spec.min_len} entries, got {len(doc)}"))
+    if len(doc) > spec.max_len:
+        problems.append((path, f"has {len(doc)} entries; at most {spec.max_len}"))
+        return []
     return [validate(item, spec.item, f"{path}[{i}]", dim, problems) for i, item in enumerate(doc)]
 
 
 def _one_of(doc, spec, path, dim, problems):
+    if isinstance(doc, dict) and "kind" not in doc and spec.default_kind:
+        doc = {**doc, "kind": spec.default_kind}
     if not isinstance(doc, dict) or "kind" not in doc:
         problems.append((_join(path, "kind"), f"missing; one of {', '.join(spec.variants)}"))
         return None
     kind = doc["kind"]
-    if kind not in spec.variants:
+    if not isinstance(kind, str) or kind not in spec.variants:
         problems.append((_join(path, "kind"), f"{kind!r} is not allowed; one of {', '.join(spec.variants)}"))
         return None
     out = _section({k: v for k, v in doc.items() if k != "kind"}, spec.variants[kind], path, dim, problems)
@@ -197,15 +229,41 @@ def _vec(doc, spec, path, dim, problems):
     if doc is None and spec.default is None:
         return None
     if not isinstance(doc, (list, tuple)) or len(doc) != n:
-        problems.append((path, f"expected a list of {n} numbers ({'x, z' if n == 2 else 'x, y, z'}), got {doc!r}"))
+        problems.append((path, f"expected a list of {n} numbers ({spec.axes_for(dim)}), got {_short(doc)}"))
         return None
     out = []
     for i, v in enumerate(doc):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            problems.append((f"{path}[{i}]", f"expected a finite number, got {v!r}"))
+        x = number(v)
+        if x is None or not math.isfinite(x):
+            problems.append((f"{path}[{i}]", f"expected a finite number, got {_short(v)}"))
             return None
-        out.append(float(v))
+        out.append(x)
     return out
+
+
+def number(v):
+    """v as a float if it is a number: an int or float (not a bool), or a string that reads as one
+    (PyYAML, a YAML 1.1 reader, gives 1e-5 as a string where YAML 1.2 reads a number); else None.
+    The one rule for every number field, alone or in a list."""
+    if isinstance(v, bool):
+        return None
+    if isinstance(v, (int, float)):
+        try:
+            return float(v)
+        except OverflowError:  # an int beyond the float range
+            return math.inf if v > 0 else -math.inf
+    if isinstance(v, str) and len(v) < 64 and _FLOAT.fullmatch(v.strip()):
+        return float(v)
+    return None
+
+
+def _short(v, n=60):
+    """repr of v, cut to n characters (a bad value may be a whole document)."""
+    try:
+        r = repr(v)
+    except ValueError:  # an int too long to convert
+        return f"a {type(v).__name__} too long to show"
+    return r if len(r) <= n else r[:n - 5] + " ...)"
 
 
 def _scalar(doc, spec, path, problems):
@@ -213,19 +271,20 @@ def _scalar(doc, spec, path, problems):
         return None
     typ = spec.typ
     ok = isinstance(doc, typ) and not (typ is not bool and isinstance(doc, bool))
-    if typ is float and isinstance(doc, int) and not isinstance(doc, bool):
-        doc, ok = float(doc), True
-    if typ is float and isinstance(doc, str) and _FLOAT.fullmatch(doc.strip()):
-        doc, ok = float(doc), True  # YAML 1.1 (PyYAML) reads 1e-5 as a string; YAML 1.2 as a number
+    if typ is float and number(doc) is not None:
+        doc, ok = number(doc), True
     if not ok:
-        problems.append((path, f"got {type(doc).__name__} {doc!r}; expected {spec.allowed()}"))
+        problems.append((path, f"got {type(doc).__name__} {_short(doc)}; expected {spec.allowed()}"))
         return None
     if spec.choices and doc not in spec.choices:
-        problems.append((path, f"{doc!r} is not allowed; expected {spec.allowed()}"))
+        problems.append((path, f"{_short(doc)} is not allowed; expected {spec.allowed()}"))
+        return None
+    if spec.pattern is not None and not spec.pattern.fullmatch(doc):
+        problems.append((path, f"{_short(doc)}: {spec.pattern_help}"))
         return None
     if typ in (int, float):
-        if not math.isfinite(doc) or (spec.lo is not None and (doc < spec.lo or (spec.lo_open and doc == spec.lo))) \
+        if (typ is float and not math.isfinite(doc)) or (spec.lo is not None and (doc < spec.lo or (spec.lo_open and doc == spec.lo))) \
                 or (spec.hi is not None and doc > spec.hi):
-            problems.append((path, f"{doc!r} is out of range; expected {spec.allowed()}"))
+            problems.append((path, f"{_short(doc)} is out of range; expected {spec.allowed()}"))
             return None
     return doc

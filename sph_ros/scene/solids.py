@@ -2,7 +2,7 @@
 for the guard that counts fluid particles found past a boundary face (core/penetration.py).
 
 A wall, slope or piston is the slab of its boundary layers behind the wetted face; a structure is
-its box. A particle counts as past the face when it is deeper than half a boundary spacing behind
+the solid of its kind (scene/structures.py: a box, or the prism on a polygon inscribed in a cylinder). A particle counts as past the face when it is deeper than half a boundary spacing behind
 it, i.e. beyond the first row of boundary particles (a quarter of the thickness for a structure
 thinner than one spacing): fluid held off by the dynamic boundary never gets there.
 """
@@ -37,12 +37,12 @@ def _slab(dim, axis, face, sign, depth, tol, lo, hi, body=-1):
 
 
 def solid_regions(scene):
-    dim = scene["dimensions"]
+    dim = scene.dimensions
     dx, ds, h, hb, layers = spacing(scene)
     lo, hi = tank_box(scene)
     thick = layers * ds
     tol = 0.5 * ds
-    walls = set(scene["tank"]["walls"])
+    walls = set(scene.tank.walls)
     solids = []
     free = [None] * dim
     # tank walls: floor under the whole tank and the walls' feet; side walls up to the tank top
@@ -55,20 +55,16 @@ def solid_regions(scene):
                                    ("front", 1, lo[1], 1.0), ("back", 1, hi[1], -1.0)):
         if name in walls and axis < dim - 1:
             solids.append((f"tank wall {name}", _slab(dim, axis, face, sign, thick, tol, free, up)))
-    for k, s in enumerate(scene["slopes"]):
-        a, b = np.array(s["start"]), np.array(s["end"])
+    for k, s in enumerate(scene.slopes):
+        a, b = np.array(s.start), np.array(s.end)
         t = (b - a) / np.linalg.norm(b - a)
         n = np.array([-t[1], t[0]]) if t[0] > 0 else np.array([t[1], -t[0]])  # up, into the water
         if dim == 3:
             a, b, t, n = (np.array([v[0], 0.0, v[1]]) for v in (a, b, t, n))
         solids.append((f"slope {k}", [_plane(n, a, tol), _plane(-n, a - thick * n), _plane(-t, a), _plane(t, b)]))
-    for s in scene["structures"]:
-        sds = s["dx"] or ds
-        smin, smax = np.array(s["min"]), np.array(s["max"])
-        stol = min(0.5 * sds, 0.25 * float(np.min(smax - smin)))
-        e = np.eye(dim)
-        planes = [_plane(e[d], smax, stol) for d in range(dim)] + [_plane(-e[d], smin, stol) for d in range(dim)]
-        solids.append((f"structure {s['name']}", planes))
-    for k, w in enumerate(scene["wavemakers"]):
-        solids.append((f"wavemaker {w['name']}", _slab(dim, 0, w["x"], 1.0, thick, tol, free, up, body=k)))
-    return SolidRegions.of(solids, dim, scene["guards"]["max_penetrations"])
+    for s in scene.structures:
+        tol_s = s.tolerance(ds)
+        solids.append((f"structure {s.name}", [(n, c, -1) for n, c in s.planes(tol_s)]))
+    for k, w in enumerate(scene.wavemakers):
+        solids.append((f"wavemaker {w.name}", _slab(dim, 0, w.x, 1.0, thick, tol, free, up, body=k)))
+    return SolidRegions.of(solids, dim, scene.guards.max_penetrations)
