@@ -20,13 +20,13 @@ setup(
         ("share/" + package_name + "/config/sweeps", sorted(glob("config/sweeps/*.yaml"))),
         ("share/" + package_name + "/config/stability", sorted(glob("config/stability/*.yaml"))),
     ],
-    package_data={"sph_ros": ["data/*", "validation/scenes/*.yaml", "validation/data/*"]},
+    package_data={"sph_ros": ["data/*", "scene/*.json", "validation/scenes/*.yaml", "validation/data/*"]},
     install_requires=[
         "numpy", "numba", "pyyaml", "mcap", "rosbags", "rerun-sdk",
         "ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp", "ros-jazzy-std-srvs",
         "ros-jazzy-rosgraph-msgs", "dask", "distributed", "matplotlib",
     ],
-    extras_require={"test": ["pytest", "mcap-ros2-support", "hypothesis", "psutil", "wheel"]},
+    extras_require={"test": ["pytest", "mcap-ros2-support", "hypothesis", "psutil", "wheel", "jsonschema"]},
     zip_safe=True,
     entry_points={
         "console_scripts": [

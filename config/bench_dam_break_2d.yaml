@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sph_ros/scene/scene.schema.json
 name: bench_dam_break_2d
 description: >
   Benchmark 2D dam break, the geometry of PySPH's dam_break_2d example: a 1 m x 2 m water column in a

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sph_ros/scene/scene.schema.json
 name: dam_break_2d
 description: >
   2D dam break on a dry bed: a water column of width L = 0.146 m and height 2L (Koshizuka & Oka 1996;

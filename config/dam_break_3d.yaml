@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sph_ros/scene/scene.schema.json
 name: dam_break_3d
 description: >
   3D dam break on a dry bed: a 0.4 x 0.6 x 0.3 m water block (the Yeh & Petroff reservoir, without

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sph_ros/scene/scene.schema.json
 name: still_water_2d
 description: >
   Water at rest, 0.5 m deep in a 1 m tank, started from the hydrostatic density (seed eq. 17). It must

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sph_ros/scene/scene.schema.json
 name: wave_flume_deck_2d
 description: >
   The product's point in one scene: a piston wavemaker makes regular waves in a 2D flume 0.4 m deep;

@@ -186,7 +186,7 @@ def run_one(scene, out_dir, overrides, threads=1):
         log.write(f"scene: {scene}\noverrides: {json.dumps(overrides)}\nhost pid: {os.getpid()}\n"
                   f"numba threads: {numba.get_num_threads()}\nstarted: {time.strftime('%Y-%m-%dT%H:%M:%S')}\n")
         try:
-            summary = run(scene, out, overrides, progress=False)
+            summary = run(scene, out, overrides, progress=False, overwrite=True)  # a rerun replaces it
             status, reason = summary["verdict"], summary["reason"]
         except SceneError as e:
             summary, status, reason = None, "failed", str(e).replace("\n", " ")

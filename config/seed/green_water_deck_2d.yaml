@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: green_water_deck_2d
 description: >
   Seed case 1 (Cox & Ortega 2002 set-up): green water on a fixed deck 0.61 m long and 1.15 cm thick,

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: green_water_no_deck_2d
 description: >
   Seed case 1 without the deck: green_water_deck_2d.yaml with the deck removed, so the incident wave

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: large_wave_deck_2d
 description: >
   Seed case 2, a large wave over a deck: a 9 m flume (x = -0.4 to 8.6 m, the piston at rest at x = 0)

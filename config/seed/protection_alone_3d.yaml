@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: protection_alone_3d
 description: >
   Seed case 4, unprotected: the Yeh & Petroff flume and column (yeh_petroff_dry_3d.yaml) with 0.16 m of

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: protection_columns_3d
 description: >
   Seed case 4, behind a row of columns: protection_alone_3d.yaml plus four short columns 8 cm high,

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: protection_dike_3d
 description: >
   Seed case 4, behind a dike: protection_alone_3d.yaml plus a dike 4 cm high and 4 cm thick across the

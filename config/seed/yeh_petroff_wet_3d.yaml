@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: yeh_petroff_wet_3d
 description: >
   Seed case 3 (Yeh & Petroff, as simulated by Gomez-Gesteira & Dalrymple 2004): a dam break onto a tall

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_dam_break
 description: >
   The seed's 2D dam break (column L = 0.146 m wide, 2L tall, tank 0.8 m; Koshizuka & Oka 1996) at a

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_dry_bed
 description: >
   Thin layer on a dry bed: the column of wet_bed.yaml without the bed; its front runs out as a

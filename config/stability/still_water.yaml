@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_still_water
 description: >
   Long rest: water 0.2 m deep in a 0.6 m tank, started hydrostatic (seed eq. 17), for 10 s of

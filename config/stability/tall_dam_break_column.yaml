@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_tall_dam_break_column
 description: >
   The tall dam break (H = 0.6 m column, 1.6 m dry tank) onto a 0.12 m wide, 0.24 m tall solid

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_tall_dam_break_wall
 description: >
   Violent impact: a 0.3 m wide, H = 0.6 m tall water column collapses along a 1.6 m dry tank and

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_wave_flume
 description: >
   Extreme wavemaker: a piston in a 0.2 m deep, 2.4 m flume ending on a 1:4 beach, moved with an

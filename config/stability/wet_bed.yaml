@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_wet_bed
 description: >
   Thin layer: a 0.2 m wide, 0.15 m tall column collapses onto a 1 cm wet bed (the depth of the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../sph_ros/scene/scene.schema.json
 name: stab_wet_bed_3d
 description: >
   Thin layer in 3D: the seed's 3D dam break (Yeh & Petroff) has a 1 cm wet bed downstream of its

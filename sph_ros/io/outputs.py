@@ -1,6 +1,9 @@
 """Everything a run writes, behind one interface used by the headless run and the node:
 the rosbag2/MCAP log of every topic, the Rerun mirror, and a CSV of the measurements."""
 import csv
+import os
+import socket
+import time
 
 import numpy as np
 
@@ -8,28 +11,83 @@ from . import topics as tp
 from .mcap_log import Rosbag2Log
 
 
+RERUN_PORT = 9876  # RerunLog's default server port
+FLUSH_EVERY_S = 5.0  # wall seconds between checks that the recording's writer is still alive
+
+
 class Outputs:
+    """The run's files. `required` names the files the scene asks for ("log", "recording.rrd",
+    "measurements.csv"): a failure of one of them fails the run (an OSError from the call that found
+    it). A live Rerun stream (connect/serve) that fails only goes in `errors` as a warning. close()
+    never raises: it returns [(what, error)] for the outputs it could not close."""
+
     def __init__(self, scene, out_dir, rerun_path=None, rerun_connect=None, rerun_serve=False, extra_topics=()):
         self.scene = scene
         self.out_dir = out_dir
         o = scene["output"]
         self.log = None
         self.rerun = None
-        if o["mcap"]:
-            self.log = Rosbag2Log(out_dir / "log")
-            for topic, typ in tp.published_topics(scene) + list(extra_topics):
-                self.log.add_topic(topic, typ, tp.QOS.get(topic))
-        if o["rerun"] or rerun_connect or rerun_serve:
-            from .rerun_log import RerunLog  # imported only when a recording is asked for
-            self.rerun = RerunLog(path=rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None),
-                                  connect=rerun_connect, serve=rerun_serve, app_id=f"sph_ros_{scene['name']}")
-        self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
+        self._csv_file = None
         self._csv = None
+        self.required = set()
+        self.errors = []  # (what, message) noted during the run
+        self._rerun_file = bool(o["rerun"])
+        self._next_flush = time.monotonic() + FLUSH_EVERY_S
+        try:
+            if o["mcap"]:
+                self.required.add("log")
+                self.log = Rosbag2Log(out_dir / "log")
+                for topic, typ in tp.published_topics(scene) + list(extra_topics):
+                    self.log.add_topic(topic, typ, tp.QOS.get(topic))
+            self.required.add("measurements.csv")
+            self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
+            if o["rerun"] or rerun_connect or rerun_serve:
+                from .rerun_log import RerunLog  # imported only when a recording is asked for
+                if o["rerun"]:
+                    self.required.add("recording.rrd")
+                self.rerun = RerunLog(path=rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None),
+                                      connect=rerun_connect, serve=rerun_serve, port=RERUN_PORT,
+                                      app_id=f"sph_ros_{scene['name']}")
+        except BaseException:
+            self.close()
+            raise
 
     def write(self, topic, t, cdr):
         """Log one message already serialised (the node calls this for what it publishes)."""
         if self.log:
             self.log.write(topic, t, cdr)
+
+    def _rr(self, method, *args):
+        """A call on the Rerun stream; every FLUSH_EVERY_S also a flush, which is where a dead file
+        writer (a full disk) shows: the recording's failure ends the run, a live stream's is noted."""
+        if self.rerun is None:
+            return
+        try:
+            getattr(self.rerun, method)(*args)
+            if time.monotonic() >= self._next_flush:
+                self._next_flush = time.monotonic() + FLUSH_EVERY_S
+                self.rerun.rec.flush()
+        except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
+            self._rerun_failed(e)
+
+    def _rerun_failed(self, e):
+        rerun, self.rerun = self.rerun, None
+        try:
+            rerun.close()
+        except Exception:  # noqa: BLE001 (it failed already)
+            pass
+        why = f"{e}{self._disk_note()}"
+        if self._rerun_file:
+            raise OSError(f"writing recording.rrd: {why}") from e
+        self.errors.append(("rerun stream", why))
+
+    def _disk_note(self):
+        try:
+            st = os.statvfs(self.out_dir)
+        except OSError:
+            return ""
+        free = st.f_bavail * st.f_frsize
+        return f" (the disk is full: {free} bytes free in {self.out_dir})" if free < (1 << 20) else ""
 
     def sample(self, rec, messages=None):
         """Log a measurement record; `messages` are its CDR messages if the caller already built them."""
@@ -43,33 +101,62 @@ class Outputs:
         if self.rerun:
             t = rec["t"]
             for name, (_, _, eta) in rec["gauges"].items():
-                self.rerun.scalar(t, f"gauges/{name}", eta)
+                self._rr("scalar", t, f"gauges/{name}", eta)
             for name, v in rec["probes"].items():
-                self.rerun.scalar(t, f"probes/{name}", list(map(float, v)))
+                self._rr("scalar", t, f"probes/{name}", list(map(float, v)))
             for name, (force, moment) in rec["structures"].items():
-                self.rerun.scalar(t, f"forces/{name}/force", force.tolist())
-                self.rerun.scalar(t, f"forces/{name}/moment", moment.tolist())
+                self._rr("scalar", t, f"forces/{name}/force", force.tolist())
+                self._rr("scalar", t, f"forces/{name}/moment", moment.tolist())
             for name, (x, u, f) in rec["wavemakers"].items():
-                self.rerun.scalar(t, f"wavemaker/{name}", [x, u, f])
+                self._rr("scalar", t, f"wavemaker/{name}", [x, u, f])
 
     def particles(self, t, fields, cdr=None):
         self.write(tp.PARTICLES, t, cdr if cdr is not None else tp.cloud_message(t, fields))
         if self.rerun:
             pos = np.stack([fields["x"], fields["y"], fields["z"]], axis=1)
             speed = np.sqrt(fields["vx"] ** 2 + fields["vy"] ** 2 + fields["vz"] ** 2)
-            self.rerun.particles(t, pos, speed, fields["pressure"], fields["kind"])
+            self._rr("particles", t, pos, speed, fields["pressure"], fields["kind"])
 
     def diagnostics(self, t, stats, cdr=None):
         self.write(tp.DIAGNOSTICS, t, cdr if cdr is not None else tp.diagnostics_message(t, stats))
 
     def close(self):
-        """Close every file; safe to call twice, and on the way out of a failed run."""
+        """Close every file (each on its own: one failing does not keep the others open); safe to call
+        twice. Returns [(what, error)] for those that failed to close."""
+        failed = []
         if self.log:
-            self.log.close()
+            try:
+                self.log.close()
+            except Exception as e:  # noqa: BLE001 (e.g. the disk is full)
+                failed.append(("log", str(e)))
         if self.rerun:
-            self.rerun.close()
-        if not self._csv_file.closed:
-            self._csv_file.close()
+            rerun, self.rerun = self.rerun, None
+            try:
+                rerun.close()
+            except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
+                failed.append(("recording.rrd" if self._rerun_file else "rerun stream", f"{e}{self._disk_note()}"))
+        if self._csv_file is not None and not self._csv_file.closed:
+            try:
+                self._csv_file.close()
+            except OSError as e:
+                failed.append(("measurements.csv", str(e)))
+        return failed
+
+
+def check_port_free(port, host="127.0.0.1"):
+    """Raise OutputError when host:port is taken (a Rerun server would fail only in its own thread,
+    after the run had started)."""
+    from ..outdir import OutputError
+
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # a port in TIME_WAIT is free
+        s.bind((host, port))
+    except OSError as e:
+        raise OutputError(f"rerun_serve: port {port} on {host} is in use ({e.strerror or e}); stop what holds "
+                          "it (another run's viewer server?) or run without rerun_serve") from None
+    finally:
+        s.close()
 
 
 def flatten(rec):

@@ -30,7 +30,7 @@ def run_case(case, dx, out_dir, quick):
 def _run(case, dx, out_dir, t_end, overrides):
     scene = load_scene(case.scene, overrides)
     wall0 = time.perf_counter()
-    sim = Simulation(scene, out_dir)
+    sim = Simulation(scene, out_dir, keep_records=True)  # the case evaluates the records
     tracks = []
     status, reason = "ok", ""
 
