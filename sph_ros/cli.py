@@ -14,7 +14,7 @@ COMMANDS = {
     "replay": ("sph_ros.node.replay", "republish a log with its timing and /clock, or convert it to Rerun"),
     "validate": ("sph_ros.validation.command", "run the validation cases at several resolutions: report.md, results.json, plots"),
     "sweep": ("sph_ros.sweep", "run a grid of scene variants on Dask: one table and force/moment plots"),
-    "schema": ("sph_ros.scene.jsonschema", "print the JSON Schema of scene files (--write: regenerate the shipped one)"),
+    "schema": ("sph_ros.scene.jsonschema", "print the JSON Schema of scene files (--write: regenerate it)"),
 }
 
 

@@ -14,8 +14,8 @@ import shutil
 from pathlib import Path
 
 LOCK = ".sph-ros.lock"
-RUN_FILES = ("summary.json", "summary.json.tmp", "log", "recording.rrd", "measurements.csv", "track.csv",
-             "force_profiles.csv", ".summary.reserve")
+RUN_FILES = ("summary.json", "summary.json.tmp", "log", "recording.rrd", "blueprint.rbl", "measurements.csv",
+             "track.csv", "force_profiles.csv", ".summary.reserve")
 RUN_DIRS = re.compile(r"reset_\d+")  # the node's episodes after /sph/reset
 RUNS = Path("runs")
 

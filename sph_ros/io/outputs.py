@@ -42,12 +42,10 @@ class Outputs:
             self.required.add("measurements.csv")
             self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
             if o["rerun"] or rerun_connect or rerun_serve:
-                from .rerun_log import RerunLog  # imported only when a recording is asked for
+                path = rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None)
                 if o["rerun"]:
                     self.required.add("recording.rrd")
-                self.rerun = RerunLog(path=rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None),
-                                      connect=rerun_connect, serve=rerun_serve, port=RERUN_PORT,
-                                      app_id=f"sph_ros_{scene['name']}")
+                self.rerun = _rerun_log(path, rerun_connect, rerun_serve, f"sph_ros_{scene['name']}")
         except BaseException:
             self.close()
             raise
@@ -133,6 +131,8 @@ class Outputs:
             rerun, self.rerun = self.rerun, None
             try:
                 rerun.close()
+                if getattr(rerun, "reusable", False):
+                    _STREAMS[rerun.app_id] = rerun.rec  # the next run of this process takes it
             except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
                 failed.append(("recording.rrd" if self._rerun_file else "rerun stream", f"{e}{self._disk_note()}"))
         if self._csv_file is not None and not self._csv_file.closed:
@@ -141,6 +141,48 @@ class Outputs:
             except OSError as e:
                 failed.append(("measurements.csv", str(e)))
         return failed
+
+
+# Rerun streams kept for reuse, by application id. rerun-sdk does not give back what a recording stream
+# took when it is closed and dropped (0.5 MB a stream, 1.2 MB with its blueprint, measured with 0.41): a
+# node reset every few seconds would grow without bound. A file-only recording (no viewer connection,
+# no server) therefore reuses the stream of the previous run of the same scene in this process, with a
+# new file sink; the first file carries the blueprint, later ones have it beside them (blueprint.rbl,
+# open both in the viewer). The files of one process's runs share the stream's recording id.
+_STREAMS = {}
+_BLUEPRINTS = {}  # application id -> the blueprint as .rbl bytes
+
+
+def _rerun_log(path, connect, serve, app_id):
+    from .rerun_log import RerunLog  # imported only when a recording is asked for
+
+    if path is None or connect or serve:
+        return RerunLog(path=path, connect=connect, serve=serve, port=RERUN_PORT, app_id=app_id)
+    rec = _STREAMS.pop(app_id, None)
+    if rec is None:
+        log = RerunLog(path=path, app_id=app_id)
+    else:
+        import rerun as rr
+
+        log = RerunLog.__new__(RerunLog)
+        log.url, log.rec, log._closed = None, rec, False
+        rec.set_sinks(rr.FileSink(os.fspath(path)))
+        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        with open(os.path.join(os.path.dirname(os.fspath(path)), "blueprint.rbl"), "wb") as f:
+            f.write(_blueprint_bytes(app_id))
+    log.reusable, log.app_id = True, app_id
+    return log
+
+
+def _blueprint_bytes(app_id):
+    if app_id not in _BLUEPRINTS:
+        from rerun.blueprint.api import create_in_memory_blueprint
+
+        from .blueprint import SERIES_ROOTS, blueprint
+
+        _BLUEPRINTS[app_id] = create_in_memory_blueprint(application_id=app_id,
+                                                         blueprint=blueprint(SERIES_ROOTS)).drain_as_bytes()
+    return _BLUEPRINTS[app_id]
 
 
 def check_port_free(port, host="127.0.0.1"):

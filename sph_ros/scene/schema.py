@@ -283,8 +283,8 @@ def _scalar(doc, spec, path, problems):
         problems.append((path, f"{_short(doc)}: {spec.pattern_help}"))
         return None
     if typ in (int, float):
-        if (typ is float and not math.isfinite(doc)) or (spec.lo is not None and (doc < spec.lo or (spec.lo_open and doc == spec.lo))) \
-                or (spec.hi is not None and doc > spec.hi):
+        below = spec.lo is not None and (doc < spec.lo or (spec.lo_open and doc == spec.lo))
+        if (typ is float and not math.isfinite(doc)) or below or (spec.hi is not None and doc > spec.hi):
             problems.append((path, f"{_short(doc)} is out of range; expected {spec.allowed()}"))
             return None
     return doc

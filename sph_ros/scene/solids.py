@@ -2,7 +2,8 @@
 for the guard that counts fluid particles found past a boundary face (core/penetration.py).
 
 A wall, slope or piston is the slab of its boundary layers behind the wetted face; a structure is
-the solid of its kind (scene/structures.py: a box, or the prism on a polygon inscribed in a cylinder). A particle counts as past the face when it is deeper than half a boundary spacing behind
+the solid of its kind (scene/structures.py: a box, or the prism on a polygon inscribed in a
+cylinder). A particle counts as past the face when it is deeper than half a boundary spacing behind
 it, i.e. beyond the first row of boundary particles (a quarter of the thickness for a structure
 thinner than one spacing): fluid held off by the dynamic boundary never gets there.
 """

@@ -7,8 +7,8 @@ schema, so `scene.structures[0].bbox()` works whatever the kind:
 - `bbox()`: (lo, hi) of the solid;
 - `contains(points, margin)`: which points lie inside it, grown by margin;
 - `surface()`, `volume()`: the measure of its faces and of its inside, for the memory estimate;
-- `boundary(ds, layers, floor)`: its boundary particles as faces (points, inward... normals out of the
-  solid into the fluid, tributary area on the wetted row), in the rows of SPHysics' dynamic boundary;
+- `boundary(ds, layers, floor)`: its boundary particles as faces (points, unit normals out of the solid
+  into the fluid, tributary area on the wetted row), in the rows of SPHysics' dynamic boundary;
 - `planes(tol)`: the convex set of half-spaces (normal out of the solid, offset) that the penetration
   guard tests, `tol` inside its faces;
 - `centre()`, `z_range()`: default moment reference point and the height the force profile spans.
