@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 import shutil
 import struct
@@ -179,43 +180,77 @@ def _mcap_file(folder: str | os.PathLike) -> Path:
     return files[0]
 
 
-def _whole_records_end(f: Any, size: int) -> int:
-    """Offset just past the last complete data/summary record (the footer is left out)."""
-    if f.read(8) != _MAGIC:
-        raise ValueError("not an MCAP file")
-    pos = 8
-    while pos + 9 <= size:
-        f.seek(pos)
-        opcode, length = struct.unpack("<BQ", f.read(9))
-        if opcode == 0x02 or pos + 9 + length > size:  # footer, or cut off
-            break
-        pos += 9 + length
-    f.seek(0)
-    return pos
+_DATA_RECORDS = (Schema, Channel, Message)
+_END_OPCODES = (0x02, 0x0F)  # footer, data end: the summary section follows
+_KNOWN_OPCODES = set(range(0x01, 0x11))
 
 
-class _Prefix:
-    """Read-only view of the first ``end`` bytes of a file."""
+class Salvage(NamedTuple):
+    """Where a scan of a bag stopped: after `chunks` whole chunks and `messages` messages, at byte
+    `offset` of `size`; `reason` is None when the data section ended (or the file stopped between two
+    records, as a killed run leaves it)."""
 
-    def __init__(self, f: Any, end: int):
-        self._f, self._end = f, end
+    offset: int
+    size: int
+    chunks: int
+    messages: int
+    reason: str | None
 
-    def read(self, n: int = -1) -> bytes:
-        left = self._end - self._f.tell()
-        return self._f.read(left if n < 0 else min(n, left))
+
+def _scan(path: Path, salvage: bool, out: list | None = None) -> Iterator[Schema | Channel | Message]:
+    """Schema, channel and message records of the data section, record by record: a cut-off tail is
+    left out; a record that fails to decode (a bad CRC, a chunk that does not decompress, a length that
+    runs past the end) ends the scan there when `salvage` (everything before it is yielded, the
+    Salvage appended to `out`), else raises ValueError naming the offset."""
+    size = path.stat().st_size
+    chunks = messages = 0
+    reason = None
+    with open(path, "rb") as f:
+        if f.read(8) != _MAGIC:
+            raise ValueError(f"{path} is not an MCAP file")
+        pos = 8
+        while pos + 9 <= size:
+            f.seek(pos)
+            opcode, length = struct.unpack("<BQ", f.read(9))
+            if opcode in _END_OPCODES:
+                break
+            if opcode not in _KNOWN_OPCODES:
+                reason = f"unreadable record (opcode 0x{opcode:02x}) at byte {pos}"
+                break
+            if pos + 9 + length > size:  # cut off (a killed writer), or a corrupt length
+                if length > size:
+                    reason = f"record at byte {pos} claims {length} bytes, more than the file holds"
+                break
+            body = f.read(length)
+            if opcode in (0x03, 0x04, 0x05, 0x06):  # schema, channel, message, chunk
+                try:
+                    recs = []
+                    reader = StreamReader(io.BytesIO(_MAGIC + struct.pack("<BQ", opcode, length) + body),
+                                          validate_crcs=True)
+                    try:
+                        for rec in reader.records:
+                            recs.append(rec)
+                    except EndOfFile:
+                        pass
+                except Exception as e:  # noqa: BLE001 (mcap raises several kinds for a bad record)
+                    what = f"chunk {chunks + 1}" if opcode == 0x06 else "record"
+                    reason = f"{what} at byte {pos} is corrupt ({type(e).__name__}: {e})"
+                    if not salvage:
+                        raise ValueError(f"{path}: {reason}") from e
+                    break
+                chunks += opcode == 0x06
+                for rec in recs:
+                    if isinstance(rec, _DATA_RECORDS):
+                        messages += isinstance(rec, Message)
+                        yield rec
+            pos += 9 + length
+    if out is not None:
+        out.append(Salvage(pos, size, chunks, messages, reason))
 
 
 def _records(folder: str | os.PathLike) -> Iterator[Schema | Channel | Message]:
     """Schema, channel and message records of the complete part of a (possibly truncated) bag."""
-    path = _mcap_file(folder)
-    with open(path, "rb") as f:
-        end = _whole_records_end(f, path.stat().st_size)
-        try:
-            for rec in StreamReader(_Prefix(f, end), validate_crcs=True).records:
-                if isinstance(rec, (Schema, Channel, Message)):
-                    yield rec
-        except EndOfFile:
-            pass
+    yield from _scan(_mcap_file(folder), salvage=False)
 
 
 def read_messages(folder: str | os.PathLike) -> Iterator[LoggedMessage]:
@@ -231,26 +266,55 @@ def read_messages(folder: str | os.PathLike) -> Iterator[LoggedMessage]:
             yield LoggedMessage(*channels[rec.channel_id], rec.log_time, rec.data)
 
 
-def recover(folder: str | os.PathLike) -> int:
-    """Rewrite a cut-off bag as a valid MCAP plus metadata.yaml; returns the message count."""
+class Recovered(int):
+    """recover()'s answer: the number of messages kept (an int), and where the scan stopped."""
+
+    salvage: Salvage
+
+    def __new__(cls, salvage: Salvage):
+        self = super().__new__(cls, salvage.messages)
+        self.salvage = salvage
+        return self
+
+    @property
+    def complete(self) -> bool:
+        """True when nothing unreadable was met (a cut-off tail is not counted as damage)."""
+        return self.salvage.reason is None
+
+    def describe(self) -> str:
+        s = self.salvage
+        kept = f"kept {s.messages} messages in {s.chunks} chunks"
+        if s.reason:
+            return f"{kept}; stopped at byte {s.offset} of {s.size}: {s.reason}; what follows is lost"
+        return f"{kept}; read to byte {s.offset} of {s.size}" + ("" if s.offset >= s.size else
+                                                                " (the rest was cut off)")
+
+
+def recover(folder: str | os.PathLike) -> Recovered:
+    """Rewrite a cut-off or damaged bag as a valid MCAP plus metadata.yaml, keeping every chunk before
+    the first one that cannot be read; returns the message count kept (an int: Recovered, whose
+    describe() and .salvage say where and why the scan stopped)."""
     src = _mcap_file(folder)
     tmp = Path(folder) / ".recover"
     shutil.rmtree(tmp, ignore_errors=True)
     schemas: dict[int, str] = {}
     channels: dict[int, str] = {}
     count = 0
+    report: list[Salvage] = []
     with Rosbag2Log(tmp, name=src.stem.removesuffix("_0")) as log:
-        for rec in _records(folder):
+        for rec in _scan(src, salvage=True, out=report):
             if isinstance(rec, Schema):
                 schemas[rec.id] = rec.name
             elif isinstance(rec, Channel):
+                if rec.schema_id not in schemas:
+                    continue
                 qos = yaml.safe_load(rec.metadata.get("offered_qos_profiles", "")) or [{}]
                 log.add_topic(rec.topic, schemas[rec.schema_id], qos[0])
                 channels[rec.id] = rec.topic
-            else:
+            elif rec.channel_id in channels:
                 log._write_ns(channels[rec.channel_id], rec.log_time, rec.data)
                 count += 1
     os.replace(log.path, src)
     os.replace(tmp / "metadata.yaml", Path(folder) / "metadata.yaml")
     tmp.rmdir()
-    return count
+    return Recovered(report[0]._replace(messages=count))
