@@ -180,3 +180,76 @@ def test_loads_only_count_the_body_asked_for():
     f_box, _ = m.body_loads(STRUCTURE, 1, np.zeros(3))
     assert f_wall[0] > 0 and abs(f_wall[2]) < 1e-9
     assert f_box[2] < 0 and abs(f_box[0]) < 2e-3 * abs(f_box[2])
+
+
+# --- a vertical cylinder (a pile) ------------------------------------------------------------------
+PILE_R, PILE_TOP = 0.075, 0.2  # a pile of radius 3 dx (dx = 2.5 cm) standing on the bed, 0.3 m under water
+PILE = {"name": "pile", "kind": "cylinder", "center": [0.3, 0.15], "radius": PILE_R, "bottom": 0.0, "top": PILE_TOP}
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.0125])
+def test_force_on_a_submerged_cylinder_is_the_weight_of_the_water_above_it(dx):
+    # Like the submerged box: its curved face cancels, its foot on the bed is not wetted, so
+    # F = (0, 0, -rho0 g (H - top) pi R^2); the face pressure is a kernel average over the water within 2h
+    # in front of the face, its centroid within h of it: the pressure read is within rho0 g h, the force
+    # within rho0 g h pi R^2.
+    sc, s, m = still_tank(dx, structures=[PILE], dim=3)
+    force, moment = m.sample()["structures"]["pile"]
+    exact = -RHO * G * (H - PILE_TOP) * np.pi * PILE_R ** 2
+    assert abs(force[2] - exact) < RHO * G * 1.3 * dx * np.pi * PILE_R ** 2
+    assert np.all(np.abs(force[:2]) < 2e-3 * abs(exact))  # the curved face cancels (rings of equal pitch)
+    assert np.all(np.abs(moment) < 2e-3 * abs(exact) * PILE_R)  # about its centre, on its axis
+
+
+@pytest.mark.parametrize("dx", [0.025, 0.0125])
+def test_pressure_on_a_cylinder_s_curved_face_is_hydrostatic(dx):
+    # The horizontal pushes on the curved face cancel in the resultant; their magnitudes add up to the
+    # hydrostatic thrust on it, rho0 g 2 pi R (H top - top^2 / 2) (the integral of rho0 g (H - z) over
+    # 2 pi R dz from the bed to the top), each particle's pressure within rho0 g h (as above).
+    sc, s, m = still_tank(dx, structures=[PILE], dim=3)
+    r, fb = m._particle_loads(STRUCTURE, 0)
+    thrust = np.hypot(fb[:, 0], fb[:, 1]).sum()
+    exact = RHO * G * 2 * np.pi * PILE_R * (H * PILE_TOP - PILE_TOP ** 2 / 2)
+    assert abs(thrust - exact) < RHO * G * 1.3 * dx * 2 * np.pi * PILE_R * PILE_TOP
+    z, f = m.sample()["structure_profiles"]["pile"]
+    assert len(z) == round(PILE_TOP / dx) and z[0] > 0 and z[-1] < PILE_TOP  # a bin per row of its own spacing
+
+
+def test_force_on_a_cylinder_against_a_direct_sum_over_every_fluid_particle():
+    # The O(N^2) reference of the face pressure (Measurements.face_pressures, through the cell grid):
+    # for every wetted particle b of the pile, P_b = sum m/rho P W / max(sum m/rho W, WET_FACE) over every
+    # fluid particle j in front of it ((x_j - x_b) . n_b > 0) within 2 h, summed with numpy over all pairs,
+    # and F = -sum P_b A_b n_b. The two must agree to round-off.
+    from sph_ros.measure.sampler import WET_FACE
+
+    sc, s, m = still_tank(0.025, structures=[PILE], dim=3)
+    p, nf, na = s.p, s.n_fluid, s.n_active
+    sel = np.nonzero((p.kind[:na] == STRUCTURE) & (p.area[:na] > 0))[0]
+    xb, nb, ab = p.pos[sel], p.normal[sel], p.area[sel]
+    xj, hj = p.pos[:nf], p.h[:nf]
+    vol = p.mass[:nf] / p.rho[:nf]
+    press = s.pressures()[:nf]
+    d = xj[None, :, :] - xb[:, None, :]
+    r = np.sqrt((d * d).sum(axis=-1))
+    q = r / hj[None, :]
+    w = np.where(q < 1, 1 - 1.5 * q ** 2 + 0.75 * q ** 3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+    w = w / (np.pi * hj[None, :] ** 3)  # cubic spline, 3D normalisation 1 / (pi h^3) (eq. 9)
+    ahead = (d * nb[:, None, :]).sum(axis=-1) > 0
+    w = np.where(ahead, w, 0.0)
+    pb = (w * (vol * press)[None, :]).sum(axis=1) / np.maximum((w * vol[None, :]).sum(axis=1), WET_FACE)
+    direct = -(pb * ab)[:, None] * nb
+    r3, fb = m._particle_loads(STRUCTURE, 0)
+    np.testing.assert_allclose(fb, direct, rtol=1e-9, atol=1e-9 * np.abs(direct).max())
+    force, _ = m.sample()["structures"]["pile"]
+    np.testing.assert_allclose(force, direct.sum(axis=0), rtol=1e-9, atol=1e-9 * np.abs(direct).sum())
+
+
+def test_loads_of_a_box_and_a_cylinder_side_by_side():
+    # Each body's force counts its own particles only: the pile's and the box's weights of water above.
+    box = {"name": "box", "min": [0.05, 0.05, 0.0], "max": [0.15, 0.25, 0.1]}
+    sc, s, m = still_tank(0.025, structures=[box, PILE], dim=3)
+    rec = m.sample()["structures"]
+    exact_box = -RHO * G * (H - 0.1) * 0.1 * 0.2
+    exact_pile = -RHO * G * (H - PILE_TOP) * np.pi * PILE_R ** 2
+    assert abs(rec["box"][0][2] - exact_box) < RHO * G * 1.3 * 0.025 * 0.1 * 0.2
+    assert abs(rec["pile"][0][2] - exact_pile) < RHO * G * 1.3 * 0.025 * np.pi * PILE_R ** 2

@@ -1,0 +1,135 @@
+"""Structures as kinds with their own geometry (scene/structures.py): the box and the vertical cylinder
+answer bbox, contains, surface, volume, planes and boundary the same way, the particle builder and the
+penetration guard use them, and the solver's pair loop with a cylinder agrees with a direct O(N^2)
+evaluation (as tests/test_core_pairs.py does for the tank)."""
+import math
+
+import numpy as np
+import pytest
+
+from sph_ros.core.particles import FLUID, STRUCTURE
+from sph_ros.core.solver import Solver
+from sph_ros.scene import SceneError, load_scene
+from sph_ros.scene.geometry import build_setup
+from sph_ros.scene.structures import CYLINDER_SIDES
+from tests.test_core_pairs import _reference_rates
+
+TANK3 = {"name": "pile_tank", "dimensions": 3, "resolution": {"dx": 0.025}, "time": {"t_end": 1.0},
+         "tank": {"min": [0, 0, 0], "max": [0.6, 0.3, 0.5]}, "fluid": [{"min": [0, 0, 0], "max": [0.6, 0.3, 0.3]}],
+         "output": {"mcap": False, "rerun": False}}
+PILE = {"name": "pile", "kind": "cylinder", "center": [0.3, 0.15], "radius": 0.075, "bottom": 0.0, "top": 0.4}
+
+
+def _scene(*structures, **changes):
+    doc = {**TANK3, "structures": list(structures), **changes}
+    return load_scene(doc)
+
+
+def test_cylinder_geometry():
+    s = _scene(PILE).structures[0]
+    assert type(s).__name__ == "Cylinder" and s.kind == "cylinder"
+    lo, hi = s.bbox()
+    np.testing.assert_allclose(lo, [0.225, 0.075, 0.0])
+    np.testing.assert_allclose(hi, [0.375, 0.225, 0.4])
+    assert s["min"] == lo.tolist() and s["max"] == hi.tolist()  # readable like a box's
+    assert s.volume() == pytest.approx(math.pi * 0.075 ** 2 * 0.4)
+    assert s.surface() == pytest.approx(2 * math.pi * 0.075 * 0.4 + 2 * math.pi * 0.075 ** 2)
+    pts = np.array([[0.3, 0.15, 0.2], [0.3 + 0.074, 0.15, 0.2], [0.3 + 0.053, 0.15 + 0.053, 0.2],
+                    [0.3 + 0.054, 0.15 + 0.054, 0.2], [0.3, 0.15, 0.41]])
+    assert s.contains(pts).tolist() == [True, True, True, False, False]  # 0.053 * sqrt 2 < R < 0.054 * sqrt 2
+    np.testing.assert_allclose(s.centre(), [0.3, 0.15, 0.2])
+    assert s.z_range() == (0.0, 0.4)
+
+
+def test_cylinder_boundary_areas_add_up_to_its_faces():
+    # The wetted ring's tributary areas are 2 pi R h on the curved face and pi R^2 on the top (the foot on
+    # the bed is not wetted), as area vectors: the horizontal parts on the curved face, the vertical on top.
+    sc = _scene(PILE)
+    setup = build_setup(sc)
+    p = setup.particles
+    sel = (p.kind == STRUCTURE) & (p.area > 0)
+    av = p.area[sel][:, None] * p.normal[sel]
+    assert np.hypot(av[:, 0], av[:, 1]).sum() == pytest.approx(2 * math.pi * 0.075 * 0.4, rel=1e-12)
+    assert av[:, 2].sum() == pytest.approx(math.pi * 0.075 ** 2, rel=1e-12)
+    np.testing.assert_allclose(av[:, :2].sum(axis=0), 0.0, atol=1e-12)  # rings of equal pitch
+    pos = p.pos[p.kind == STRUCTURE]
+    r = np.hypot(pos[:, 0] - 0.3, pos[:, 1] - 0.15)
+    assert np.all(r < 0.075) and np.all(pos[:, 2] > 0.0) and np.all(pos[:, 2] <= 0.4)  # inside the solid
+    fluid = p.pos[p.kind == FLUID]
+    rf = np.hypot(fluid[:, 0] - 0.3, fluid[:, 1] - 0.15)
+    assert np.all(rf > 0.075 + 0.5 * 0.025 * (1 - 1e-6)) or np.all(fluid[rf <= 0.075, 2] > 0.4)  # none inside
+
+
+def test_filled_cylinder_has_an_inside_and_a_raised_one_a_wetted_foot():
+    hollow = build_setup(_scene(PILE)).particles
+    filled = build_setup(_scene({**PILE, "hollow": False})).particles
+    assert (filled.kind == STRUCTURE).sum() > (hollow.kind == STRUCTURE).sum()
+    raised = build_setup(_scene({**PILE, "bottom": 0.1, "top": 0.25})).particles
+    sel = (raised.kind == STRUCTURE) & (raised.area > 0)
+    az = raised.area[sel] * raised.normal[sel][:, 2]
+    assert az[az > 0].sum() == pytest.approx(math.pi * 0.075 ** 2) and az[az < 0].sum() == pytest.approx(
+        -math.pi * 0.075 ** 2)  # top and foot, each pi R^2
+
+
+def test_cylinder_planes_never_count_a_particle_in_front_of_its_face():
+    # The penetration guard's prism is inscribed in the circle of radius R - tol: a point it holds is at
+    # least tol behind the curved face; a point deeper than (R - tol) cos(pi / sides) always is held.
+    s = _scene(PILE).structures[0]
+    tol = s.tolerance(0.025)
+    planes = s.planes(tol)
+    assert len(planes) == CYLINDER_SIDES + 2
+    rng = np.random.default_rng(1)
+    pts = np.column_stack([rng.uniform(0.2, 0.4, 20000), rng.uniform(0.05, 0.25, 20000), rng.uniform(-0.05, 0.45, 20000)])
+    inside = np.all([pts @ n < c for n, c in planes], axis=0)
+    r = np.hypot(pts[:, 0] - 0.3, pts[:, 1] - 0.15)
+    assert np.all(r[inside] < 0.075 - tol) and np.all((pts[inside, 2] > tol) & (pts[inside, 2] < 0.4 - tol))
+    deep = (r < (0.075 - tol) * math.cos(math.pi / CYLINDER_SIDES) - 1e-12) & (pts[:, 2] > tol + 1e-12) & (
+        pts[:, 2] < 0.4 - tol - 1e-12)
+    assert np.all(inside[deep]) and deep.sum() > 100
+
+
+@pytest.mark.parametrize("structures, field, allowed", [
+    ([PILE, {**PILE, "name": "b", "center": [0.4, 0.15]}], "structures[1]", "overlaps structures[0] 'pile'"),
+    ([PILE, {"name": "b", "min": [0.36, 0.1, 0.0], "max": [0.5, 0.2, 0.1]}], "structures[1]", "overlaps"),
+    ([{**PILE, "radius": 0.01}], "structures[0].radius", "at least the boundary spacing"),
+    ([{**PILE, "top": -0.1}], "structures[0].top", "must exceed structures[0].bottom"),
+    ([{**PILE, "center": [0.3, 0.15, 0.0]}], "structures[0].center", "expected a list of 2 numbers (x, y)"),
+    ([{**PILE, "radius": 0.0}], "structures[0].radius", "expected a number in (0, 1000]"),
+    ([{**PILE, "center": [0.8, 0.15]}], "structures[0]", "lies outside the domain"),
+    ([{**PILE, "min": [0, 0, 0]}], "structures[0].min", "unknown field (allowed: name, hollow"),
+    ([{**PILE, "kind": "sphere"}], "structures[0].kind", "'sphere' is not allowed; one of box, cylinder"),
+])
+def test_bad_cylinders_are_refused(structures, field, allowed):
+    with pytest.raises(SceneError) as err:
+        _scene(*structures)
+    msgs = {f: m for f, m in err.value.problems}
+    assert field in msgs and allowed in msgs[field], err.value.problems
+
+
+def test_cylinder_needs_a_3d_scene():
+    doc = {"name": "c2", "dimensions": 2, "resolution": {"dx": 0.02}, "time": {"t_end": 1.0},
+           "tank": {"min": [0, 0], "max": [1, 0.5]}, "fluid": [{"min": [0, 0], "max": [0.3, 0.3]}],
+           "structures": [{**PILE, "center": [0.6, 0.0]}]}
+    with pytest.raises(SceneError, match=r"structures\[0\]\.kind: 'cylinder' needs a 3D scene"):
+        load_scene(doc)
+
+
+def test_pair_rates_with_a_cylinder_match_direct_evaluation():
+    # The O(N^2) reference of tests/test_core_pairs.py (eqs. 9-11, 13, 16 over every pair, with numpy)
+    # with a pile of its own spacing (boundary particles of another h) standing in the water.
+    doc = {"name": "pairs_pile", "dimensions": 3, "resolution": {"dx": 0.04}, "time": {"t_end": 1.0},
+           "tank": {"min": [0, 0, 0], "max": [0.48, 0.32, 0.4], "walls": ["bottom"]},
+           "fluid": [{"min": [0, 0, 0], "max": [0.48, 0.32, 0.2]}],
+           "structures": [{"name": "pile", "kind": "cylinder", "center": [0.24, 0.16], "radius": 0.07,
+                           "bottom": 0.0, "top": 0.3, "dx": 0.03}]}
+    s = Solver(build_setup(load_scene(doc)))
+    for _ in range(20):
+        s.step()
+    s._rates()
+    nf, na = s.n_fluid, s.n_active
+    assert len(np.unique(s.p.h[nf:na])) == 2  # the pile's h differs from the bed's
+    acc, drho, xsph, drho_b = _reference_rates(s)
+    assert np.abs(s.acc[:nf] - acc).max() < 1e-9 * np.abs(acc).max()
+    assert np.abs(s.drho[:nf] - drho).max() < 1e-9 * np.abs(drho).max()
+    assert np.abs(s.xsph[:nf] - xsph).max() < 1e-9 * np.abs(xsph).max()
+    assert np.abs(s.drho[nf:na] - drho_b).max() < 1e-9 * np.abs(drho_b).max()
