@@ -79,7 +79,8 @@ def test_cylinder_planes_never_count_a_particle_in_front_of_its_face():
     planes = s.planes(tol)
     assert len(planes) == CYLINDER_SIDES + 2
     rng = np.random.default_rng(1)
-    pts = np.column_stack([rng.uniform(0.2, 0.4, 20000), rng.uniform(0.05, 0.25, 20000), rng.uniform(-0.05, 0.45, 20000)])
+    n = 20000
+    pts = np.column_stack([rng.uniform(0.2, 0.4, n), rng.uniform(0.05, 0.25, n), rng.uniform(-0.05, 0.45, n)])
     inside = np.all([pts @ n < c for n, c in planes], axis=0)
     r = np.hypot(pts[:, 0] - 0.3, pts[:, 1] - 0.15)
     assert np.all(r[inside] < 0.075 - tol) and np.all((pts[inside, 2] > tol) & (pts[inside, 2] < 0.4 - tol))

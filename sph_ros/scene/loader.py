@@ -161,6 +161,8 @@ def scan_events(text, source):
                     fail(f"alias *{ev.anchor} is used before its anchor &{ev.anchor} is defined")
                 if len(stack) + anchors[ev.anchor] > MAX_DEPTH:
                     fail(f"nested deeper than {MAX_DEPTH} levels (through alias *{ev.anchor})")
+                if stack:
+                    stack[-1][3] = max(stack[-1][3], anchors[ev.anchor])
                 _child_done(stack, ev, fail, alias=True)
             elif isinstance(ev, yaml.ScalarEvent):
                 if ev.anchor is not None:
@@ -244,8 +246,13 @@ def _apply_override(doc, item):
     if not isinstance(item, str) or "=" not in item:
         raise SceneError([(str(item), "an override is key.path=value, e.g. physics.alpha=0.02")])
     key, raw = item.split("=", 1)
-    value = plain_copy(parse_yaml(raw, f"override {key.strip()}"), f"override {key.strip()}")
-    parts = _parse_path(key.strip())
+    key = key.strip()
+    try:
+        value = plain_copy(parse_yaml(raw, f"override {key}"), f"override {key}")
+    except SceneError as e:  # name the field the override sets, then the place inside its value
+        raise SceneError([(key + ("" if not f else f if f.startswith("[") else "." + f), m)
+                          for f, m in e.problems]) from None
+    parts = _parse_path(key)
     if not parts:
         raise SceneError([(key, "an override is key.path=value, e.g. physics.alpha=0.02")])
     node = doc
