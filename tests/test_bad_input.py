@@ -244,8 +244,7 @@ def test_file_too_large(tmp_path):
 @pytest.mark.parametrize("text, field", [
     (BASE_TEXT + "name: again\n", "name"),
     (BASE_TEXT.replace("resolution:\n  dx: 0.02\n", "resolution:\n  dx: 0.02\n  dx: 0.04\n"), "resolution.dx"),
-    (BASE_TEXT.replace("measurements:\n  gauges:\n  - name: g1\n", "measurements:\n  gauges:\n  - name: g1\n    name: g2\n"),
-     "measurements.gauges[0].name"),
+    (BASE_TEXT.replace("  - name: g1\n", "  - name: g1\n    name: g2\n"), "measurements.gauges[0].name"),
 ])
 def test_duplicate_keys_are_refused(tmp_path, text, field):
     err = _refused_file(tmp_path, text, "duplicate key", "the last one would win silently")
