@@ -32,6 +32,7 @@ class Outputs:
         self.required = set()
         self.errors = []  # (what, message) noted during the run
         self._rerun_file = bool(o["rerun"])
+        self._rerun_live = bool(rerun_connect or rerun_serve)
         self._next_flush = time.monotonic() + FLUSH_EVERY_S
         try:
             if o["mcap"]:
@@ -56,13 +57,14 @@ class Outputs:
             self.log.write(topic, t, cdr)
 
     def _rr(self, method, *args):
-        """A call on the Rerun stream; every FLUSH_EVERY_S also a flush, which is where a dead file
-        writer (a full disk) shows: the recording's failure ends the run, a live stream's is noted."""
+        """A call on the Rerun stream; every FLUSH_EVERY_S also a flush of a file-only recording (a live
+        stream is never waited for), which is where a dead file writer (a full disk) shows: the
+        recording's failure ends the run, a live stream's is noted."""
         if self.rerun is None:
             return
         try:
             getattr(self.rerun, method)(*args)
-            if time.monotonic() >= self._next_flush:
+            if not self._rerun_live and time.monotonic() >= self._next_flush:
                 self._next_flush = time.monotonic() + FLUSH_EVERY_S
                 self.rerun.rec.flush()
         except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
@@ -75,9 +77,19 @@ class Outputs:
         except Exception:  # noqa: BLE001 (it failed already)
             pass
         why = f"{e}{self._disk_note()}"
-        if self._rerun_file:
+        if self._rerun_part(e) == "recording.rrd":
             raise OSError(f"writing recording.rrd: {why}") from e
         self.errors.append(("rerun stream", why))
+
+    def _rerun_part(self, e):
+        """Which part of the Rerun output an error is about: the file, or the live stream (one stream
+        feeds both; rerun's file writer names itself, a connection or a server names its URI)."""
+        if not self._rerun_file:
+            return "rerun stream"
+        if not self._rerun_live:
+            return "recording.rrd"
+        text = str(e).lower()
+        return "recording.rrd" if any(w in text for w in ("file", "space", "os error", "disk")) else "rerun stream"
 
     def _disk_note(self):
         try:
@@ -134,7 +146,7 @@ class Outputs:
                 if getattr(rerun, "reusable", False):
                     _STREAMS[rerun.app_id] = rerun.rec  # the next run of this process takes it
             except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
-                failed.append(("recording.rrd" if self._rerun_file else "rerun stream", f"{e}{self._disk_note()}"))
+                failed.append((self._rerun_part(e), f"{e}{self._disk_note()}"))
         if self._csv_file is not None and not self._csv_file.closed:
             try:
                 self._csv_file.close()
