@@ -61,3 +61,105 @@ def test_bad_scene_writes_nothing(tmp_path):
     out = tmp_path / "never"
     code = cli_main(["run", str(CONFIG / "dam_break_2d.yaml"), "--out", str(out), "--set", "resolution.dx=0"])
     assert code == 2 and not out.exists()
+
+
+# --- the typed model and its JSON Schema, both generated from SCHEMA --------------------------------------
+def _walk(spec, value, path=""):
+    """(path, spec, value) of every field of a typed scene, following SCHEMA."""
+    from sph_ros.scene.schema import ListOf, OneOf
+
+    if isinstance(spec, dict):
+        for k, sub in spec.items():
+            yield from _walk(sub, getattr(value, k), f"{path}.{k}" if path else k)
+    elif isinstance(spec, ListOf):
+        for i, v in enumerate(value):
+            yield from _walk(spec.item, v, f"{path}[{i}]")
+    elif isinstance(spec, OneOf):
+        yield path + ".kind", spec, value.kind
+        yield from _walk(spec.variants[value.kind], value, path)
+    else:
+        yield path, spec, value
+
+
+@pytest.mark.parametrize("path", [p for p in SCENES if "structures" in p.read_text()][:3]
+                         + [CONFIG / "dam_break_3d.yaml"], ids=lambda p: p.name)
+def test_typed_model_has_every_schema_field_both_ways(path):
+    from sph_ros.scene.schema import SCHEMA, F
+
+    scene = load_scene(path)
+    n = 0
+    for field, spec, value in _walk(SCHEMA, scene):
+        n += 1
+        node = scene
+        for part in field.replace("]", "").replace("[", ".").split("."):
+            node = node[int(part)] if part.isdigit() else node[part]  # the old way: a mapping
+        assert node == value, field
+        if isinstance(spec, F) and value is not None and not spec.choices:
+            assert isinstance(value, spec.typ), (field, value)
+    assert n > 45
+    assert scene.source == str(path) and scene["source"] == str(path)
+    assert json.loads(json.dumps(scene.to_dict()))["resolution"] == dict(scene.resolution)
+    again = load_scene(scene.to_dict())  # a typed scene's plain form loads to the same scene
+    assert again.to_dict() == {**scene.to_dict(), "source": "<dict>"}
+
+
+def test_typed_model_classes():
+    from sph_ros.scene import model
+
+    scene = load_scene(CONFIG / "wave_flume_deck_2d.yaml")
+    assert isinstance(scene, model.Scene) and isinstance(scene.resolution, model.Resolution)
+    assert isinstance(scene.structures[0], model.Box) and scene.structures[0].kind == "box"
+    assert isinstance(scene.wavemakers[0], model.Wavemaker)
+    assert type(scene.wavemakers[0].script).__name__ == "SineScript"
+    assert scene.wavemakers[0]["script"]["kind"] == "sine"
+    assert "dx" in scene.resolution and "nope" not in scene.resolution and scene.physics.get("nope", 1) == 1
+    with pytest.raises(KeyError):
+        scene["nope"]
+    hints = model.Resolution.__annotations__
+    assert hints["dx"] is float and hints["boundary_layers"] is int
+
+
+def test_json_schema_is_current():
+    from sph_ros.scene import jsonschema
+
+    assert jsonschema.PATH.read_text() == jsonschema.text(), "SCHEMA changed: run `sph-ros schema --write`"
+
+
+def test_every_scene_file_references_the_schema_and_passes_it():
+    import jsonschema
+    import yaml
+
+    from sph_ros.scene import jsonschema as js
+    from sph_ros.scene.loader import _Loader
+
+    validator = jsonschema.Draft202012Validator(json.loads(js.PATH.read_text()))
+    for path in SCENES:
+        first = path.read_text().splitlines()[0]
+        assert first.startswith("# yaml-language-server: $schema="), path
+        assert (path.parent / first.split("=", 1)[1]).resolve() == js.PATH.resolve(), path
+        errors = [e.message for e in validator.iter_errors(yaml.load(path.read_text(), Loader=_Loader))]
+        assert not errors, (path, errors)
+
+
+@pytest.mark.parametrize("edit, where", [
+    (("resolution", "dx", 0.0), "exclusiveMinimum"), (("resolution", "kernel", "wendland"), "enum"),
+    (("physics", "alpah", 0.1), "additionalProperties"), (("measurements", "gauges", [{"name": "1g", "x": 0.5}]),
+                                                          "pattern"),
+    (("structures", None, [{"kind": "cylinder", "name": "c", "center": [0, 0]}]), "oneOf"),
+])
+def test_json_schema_refuses_what_the_loader_refuses(edit, where):
+    import jsonschema
+
+    from sph_ros.scene import jsonschema as js
+    from tests.test_bad_input import BASE
+
+    doc = json.loads(json.dumps(BASE))
+    section, key, value = edit
+    if key is None:
+        doc[section] = value
+    else:
+        doc.setdefault(section, {})[key] = value
+    with pytest.raises(SceneError):
+        load_scene(doc)
+    errors = list(jsonschema.Draft202012Validator(js.json_schema()).iter_errors(doc))
+    assert errors and any(where == e.validator for e in errors), [(e.validator, e.message) for e in errors]
