@@ -163,13 +163,17 @@ class Outputs:
 # open both in the viewer). The files of one process's runs share the stream's recording id.
 _STREAMS = {}
 _BLUEPRINTS = {}  # application id -> the blueprint as .rbl bytes
+_SERVED = set()  # ports a Rerun server of this process has bound (an earlier episode's may linger)
 
 
 def _rerun_log(path, connect, serve, app_id):
     from .rerun_log import RerunLog  # imported only when a recording is asked for
 
     if path is None or connect or serve:
-        return RerunLog(path=path, connect=connect, serve=serve, port=RERUN_PORT, app_id=app_id)
+        log = RerunLog(path=path, connect=connect, serve=serve, port=RERUN_PORT, app_id=app_id)
+        if serve:
+            _SERVED.add(RERUN_PORT)
+        return log
     rec = _STREAMS.pop(app_id, None)
     if rec is None:
         log = RerunLog(path=path, app_id=app_id)
@@ -199,8 +203,12 @@ def _blueprint_bytes(app_id):
 
 def check_port_free(port, host="127.0.0.1"):
     """Raise OutputError when host:port is taken (a Rerun server would fail only in its own thread,
-    after the run had started)."""
+    after the run had started). A port this process served before (the previous episode of a node
+    that was reset) is not checked: its server is the one going away."""
     from ..outdir import OutputError
+
+    if port in _SERVED:
+        return
 
     s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     try:
