@@ -18,7 +18,6 @@ from pathlib import Path
 
 from . import __version__
 from .core.solver import BlowUp, Solver
-from .exit_codes import VERDICTS
 from .io import topics as tp
 from .io.outputs import RERUN_PORT, Outputs, check_port_free
 from .measure import Measurements
@@ -364,4 +363,4 @@ def _next_tick(t, every):
     return (math.floor(t / every + 1e-9) + 1) * every
 
 
-__all__ = ["Simulation", "Records", "Interrupted", "FluidLost", "VERDICTS"]
+__all__ = ["Simulation", "Records", "Interrupted", "FluidLost", "describe"]

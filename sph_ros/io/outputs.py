@@ -24,29 +24,29 @@ class Outputs:
     def __init__(self, scene, out_dir, rerun_path=None, rerun_connect=None, rerun_serve=False, extra_topics=()):
         self.scene = scene
         self.out_dir = out_dir
-        o = scene["output"]
+        o = scene.output
         self.log = None
         self.rerun = None
         self._csv_file = None
         self._csv = None
         self.required = set()
         self.errors = []  # (what, message) noted during the run
-        self._rerun_file = bool(o["rerun"])
+        self._rerun_file = bool(o.rerun)
         self._rerun_live = bool(rerun_connect or rerun_serve)
         self._next_flush = time.monotonic() + FLUSH_EVERY_S
         try:
-            if o["mcap"]:
+            if o.mcap:
                 self.required.add("log")
                 self.log = Rosbag2Log(out_dir / "log")
                 for topic, typ in tp.published_topics(scene) + list(extra_topics):
                     self.log.add_topic(topic, typ, tp.QOS.get(topic))
             self.required.add("measurements.csv")
             self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
-            if o["rerun"] or rerun_connect or rerun_serve:
-                path = rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None)
-                if o["rerun"]:
+            if o.rerun or rerun_connect or rerun_serve:
+                path = rerun_path or (out_dir / "recording.rrd" if o.rerun else None)
+                if o.rerun:
                     self.required.add("recording.rrd")
-                self.rerun = _rerun_log(path, rerun_connect, rerun_serve, f"sph_ros_{scene['name']}")
+                self.rerun = _rerun_log(path, rerun_connect, rerun_serve, f"sph_ros_{scene.name}")
         except BaseException:
             self.close()
             raise

@@ -56,3 +56,16 @@ def stable_dt_limit(scene, cfl_max=0.4):
     """Largest fixed dt that the acoustic (CFL) criterion allows before the run starts: cfl h / c0."""
     dx, ds, h, hb, layers = spacing(scene)
     return cfl_max * h / sound_speed(scene)
+
+
+BYTES_PER_PARTICLE = {2: 1050, 3: 1150}  # peak resident set per particle, measured at 300k-400k (h/dx = 1.3)
+
+
+def estimate_particles(scene):
+    """Upper estimates of the (fluid, boundary) particle counts, from the memory check's inventory
+    (checks.memory_parts: fluid, tank walls, slopes, structures at their own spacing, pistons)."""
+    from .checks import memory_parts  # checks imports this module
+
+    parts = memory_parts(scene)
+    fluid = sum(n for f, _, n, _ in parts if f == "resolution.dx")
+    return int(fluid), int(sum(n for f, _, n, _ in parts if f != "resolution.dx"))

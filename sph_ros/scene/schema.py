@@ -218,7 +218,7 @@ def _one_of(doc, spec, path, dim, problems):
         return None
     kind = doc["kind"]
     if not isinstance(kind, str) or kind not in spec.variants:
-        problems.append((_join(path, "kind"), f"{kind!r} is not allowed; one of {', '.join(spec.variants)}"))
+        problems.append((_join(path, "kind"), f"{_short(kind)} is not allowed; one of {', '.join(spec.variants)}"))
         return None
     out = _section({k: v for k, v in doc.items() if k != "kind"}, spec.variants[kind], path, dim, problems)
     return None if out is None else {"kind": kind, **out}
@@ -263,7 +263,7 @@ def _short(v, n=60):
         r = repr(v)
     except ValueError:  # an int too long to convert
         return f"a {type(v).__name__} too long to show"
-    return r if len(r) <= n else r[:n - 5] + " ...)"
+    return r if len(r) <= n else r[:n - 4] + " ..."
 
 
 def _scalar(doc, spec, path, problems):
