@@ -62,9 +62,10 @@ class _Progress:
 
 
 class _Signals:
-    """SIGINT, SIGTERM and SIGHUP stop the run. During set-up (and loading) the handler raises
-    Interrupted, so a long set-up (particles, the JIT compile) ends at once; once the run steps, it
-    only asks the loop to stop after the current step, so every output stays whole."""
+    """SIGINT, SIGTERM and SIGHUP stop the run. During set-up (loading, the particles, the first step
+    with its JIT compile) the handler raises Interrupted, so a long set-up ends at once, except while
+    outputs are being written (they stay whole; the run stops right after); once the run steps, it only
+    asks the loop to stop after the current step."""
 
     def __init__(self):
         self.reason = None
@@ -80,7 +81,7 @@ class _Signals:
 
     def _on_signal(self, signum, _frame):
         self.reason = f"interrupted by {signal.Signals(signum).name}"
-        if not self.stepping and not (self.sim is not None and self.sim.closed):
+        if not self.stepping and not (self.sim is not None and (self.sim.closed or self.sim.writing)):
             raise Interrupted(self.reason)
 
     def __exit__(self, *exc):
@@ -105,11 +106,11 @@ def run(scene_path, out=None, overrides=(), t_end=None, progress=True, overwrite
         try:
             sim = signals.sim = Simulation(scene, out or default_out(scene.name), overwrite=overwrite, start=False)
             sim.start()
-            signals.stepping = True
-            if signals.reason:  # a signal between the end of set-up and here
+            if signals.reason:  # a signal while the first outputs were written
                 raise Interrupted(signals.reason)
             while sim.t < scene.time.t_end - 1e-12 and not signals.reason:
                 sim.step()
+                signals.stepping = True  # the first step (the JIT compile) is done
                 bar.update(sim)
             if signals.reason:
                 status, reason = "interrupted", signals.reason

@@ -110,6 +110,7 @@ class Simulation:
         self.energy0 = (None, None)
         self.wall_start = time.perf_counter()
         self.closed = False
+        self.writing = False  # True while outputs are being written (emit)
         self.summary_written = None
         o = scene.output
         self.sample_every = sample_every or o.sample_every
@@ -196,14 +197,18 @@ class Simulation:
         raise e
 
     def emit(self):
-        t = self.solver.t
-        if t >= self.next_sample - 1e-12:
-            self.sample()
-            self.next_sample = _next_tick(t, self.sample_every)
-        if t >= self.next_particles - 1e-12:
-            self.particles()
-            self.diagnostics()
-            self.next_particles = _next_tick(t, self.particles_every)
+        self.writing = True  # a stop signal waits until the outputs of this time are whole
+        try:
+            t = self.solver.t
+            if t >= self.next_sample - 1e-12:
+                self.sample()
+                self.next_sample = _next_tick(t, self.sample_every)
+            if t >= self.next_particles - 1e-12:
+                self.particles()
+                self.diagnostics()
+                self.next_particles = _next_tick(t, self.particles_every)
+        finally:
+            self.writing = False
 
     def _publish(self, topic, cdr):
         """Hand a message to the node (no-op headless); the outputs log it separately."""

@@ -438,3 +438,22 @@ def test_recover_keeps_every_chunk_before_a_flipped_byte(tmp_path, where):
     assert f"stopped at byte {start} of {len(data)}" in rec.describe() and f"chunk {k + 1}" in rec.describe()
     got = list(read_messages(folder))  # now a valid bag holding exactly the messages before the damage
     assert len(got) == kept and [x.log_time for x in got] == [round(i * 1e6) for i in range(kept)]
+
+
+def test_signal_during_the_first_step_the_jit_compile(tmp_path, monkeypatch):
+    """The first step compiles the kernels (minutes on a cold cache): a signal then ends the run at once."""
+    from sph_ros.core.solver import Solver
+
+    real = Solver.step
+
+    def step(self):
+        if self.steps == 0:
+            os.kill(os.getpid(), signal.SIGTERM)
+        return real(self)
+
+    monkeypatch.setattr(Solver, "step", step)
+    out = tmp_path / "run"
+    assert _cli(_scene_file(tmp_path), "--out", out, "--set", "output.mcap=true") == exit_codes.INTERRUPTED
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["verdict"] == "interrupted" and summary["reason"] == "interrupted by SIGTERM"
+    assert summary["steps"] == 0 and summary["samples"] == 1 and _closed_log(out)
