@@ -80,7 +80,20 @@ class OutputFolder:
             names = os.listdir(self.path)
         except OSError:
             return []
-        return sorted(n for n in names if n in RUN_FILES or RUN_DIRS.fullmatch(n))
+        return sorted(n for n in names if (n in RUN_FILES or RUN_DIRS.fullmatch(n)) and self._ours(n))
+
+    def _ours(self, name):
+        """A `log` folder is a run's when it holds a rosbag2 log (or nothing): another program's log/
+        in a folder given as --out is neither refused nor removed."""
+        if name != "log":
+            return True
+        try:
+            inside = os.listdir(self.path / name)
+        except NotADirectoryError:
+            return False
+        except OSError:
+            return True
+        return not inside or any(n == "metadata.yaml" or n.endswith(".mcap") or n == ".recover" for n in inside)
 
     def _lock(self):
         path = self.path / LOCK

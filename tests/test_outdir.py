@@ -124,3 +124,12 @@ def test_simulation_replaces_a_previous_run_by_default(tmp_path):
     assert not (out / "log").exists() and (out / "summary.json").exists()
     with pytest.raises(OutputError, match="already holds a run"):
         Simulation(load_scene(dict(BASE)), out, overwrite=False)
+
+
+def test_overwrite_removes_only_a_run_s_files(tmp_path):
+    out = tmp_path / "run"
+    (out / "log").mkdir(parents=True)
+    (out / "log" / "server.log").write_text("another program's log")
+    OutputFolder(out, overwrite=True).claim().release()  # not a run's log/: kept, and not a reason to refuse
+    OutputFolder(out).claim().release()
+    assert (out / "log" / "server.log").exists()
