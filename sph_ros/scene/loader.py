@@ -119,8 +119,10 @@ def parse_yaml(text, source):
 def scan_events(text, source):
     """Check the YAML event stream (no document is built): depth <= MAX_DEPTH, at most MAX_ALIASES
     alias uses, every alias defined before use and not inside its own anchor, no duplicate keys."""
-    stack = []  # [kind, anchor, state]; a mapping's state: [keys seen, next is a key, current key]
-    anchors, open_anchors = {}, set()  # anchor -> depth (height) of its node
+    # one frame per open collection: [kind, anchor, state, height of its deepest child]; a list's state
+    # is its index, a mapping's [keys seen, next node is a key, current key]
+    stack = []
+    anchors, open_anchors = {}, set()  # anchor -> height of its node (0: a scalar)
     aliases = 0
 
     def where():
@@ -139,8 +141,8 @@ def scan_events(text, source):
     def fail(msg):
         raise SceneError([(where(), msg)])
 
-    def value_started(node_height=0):
-        """A node (scalar, alias or the start of a collection) takes its place in the parent."""
+    def value_started():
+        """A collection starts: in a mapping it may only be a value, not a key."""
         if not stack:
             return
         kind, _, st, _height = stack[-1]
