@@ -27,13 +27,13 @@ setup(
         ("share/" + package_name + "/urdf", sorted(glob("urdf/*.urdf"))),
         ("lib/" + package_name, ["scripts/solver", "scripts/controller"]),
     ],
-    package_data={"sph_ros": ["data/*", "validation/scenes/*.yaml", "validation/data/*"]},
+    package_data={"sph_ros": ["data/*", "scene/*.json", "validation/scenes/*.yaml", "validation/data/*"]},
     install_requires=[
         "numpy", "numba", "pyyaml", "mcap", "rosbags", "rerun-sdk",
         "ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp", "ros-jazzy-std-srvs",
         "ros-jazzy-rosgraph-msgs", "dask", "distributed", "matplotlib",
     ],
-    extras_require={"test": ["pytest", "mcap-ros2-support", "hypothesis", "psutil", "wheel"]},
+    extras_require={"test": ["pytest", "mcap-ros2-support", "hypothesis", "psutil", "wheel", "jsonschema"]},
     zip_safe=True,
     entry_points={
         "console_scripts": [

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../scene/scene.schema.json
 name: wall_pressure_2d
 description: >
   Pressure on the wall a dam break runs into: the column of Koshizuka & Oka (width L = 0.146 m,
