@@ -60,6 +60,32 @@ def test_cylinder_boundary_areas_add_up_to_its_faces():
     assert np.all(rf > 0.075 + 0.5 * 0.025 * (1 - 1e-6)) or np.all(fluid[rf <= 0.075, 2] > 0.4)  # none inside
 
 
+@pytest.mark.parametrize("layers", [2, 3])
+def test_cylinder_boundary_depth_is_the_distance_behind_its_face(layers):
+    # mDBC mirrors each boundary particle across its face, to x + 2 d n (core/mdbc.py): d must be the
+    # distance behind the face the particle belongs to, (k + 1/2) ds for ring or row k, R - r on the
+    # curved face, top - z under the top; the mirrored node then lies that far in front of the face.
+    ds, R = 0.025, 0.1  # R > layers ds: the top has rings of its own inside the curved ones
+    sc = _scene({**PILE, "radius": R}, resolution={"dx": ds, "boundary_layers": layers})
+    p = build_setup(sc).particles
+    sel = p.kind == STRUCTURE
+    pos, nrm, d = p.pos[sel], p.normal[sel], p.depth[sel]
+    k = d / ds - 0.5
+    np.testing.assert_allclose(k, np.round(k), atol=1e-9)
+    assert set(np.round(k).astype(int)) == set(range(layers))
+    r = np.hypot(pos[:, 0] - 0.3, pos[:, 1] - 0.15)
+    curved = np.abs(nrm[:, 2]) < 1e-12
+    top = np.isclose(nrm[:, 2], 1.0)
+    assert curved.sum() > 0 and top.sum() > 0 and curved.sum() + top.sum() < sel.sum()  # the rim's end rows tilt
+    np.testing.assert_allclose(d[curved], R - r[curved], atol=1e-12)
+    np.testing.assert_allclose(d[top], 0.4 - pos[top, 2], atol=1e-12)
+    np.testing.assert_allclose(d[~(curved | top)], 0.5 * ds)  # the wetted ring's end rows
+    ghost = pos + 2.0 * d[:, None] * nrm
+    gr = np.hypot(ghost[:, 0] - 0.3, ghost[:, 1] - 0.15)
+    np.testing.assert_allclose(gr[curved] - R, d[curved], atol=1e-12)
+    np.testing.assert_allclose(ghost[top, 2] - 0.4, d[top], atol=1e-12)
+
+
 def test_filled_cylinder_has_an_inside_and_a_raised_one_a_wetted_foot():
     hollow = build_setup(_scene(PILE)).particles
     filled = build_setup(_scene({**PILE, "hollow": False})).particles
@@ -129,8 +155,8 @@ def test_pair_rates_with_a_cylinder_match_direct_evaluation():
     s._rates()
     nf, na = s.n_fluid, s.n_active
     assert len(np.unique(s.p.h[nf:na])) == 2  # the pile's h differs from the bed's
-    acc, drho, xsph, drho_b = _reference_rates(s)
-    assert np.abs(s.acc[:nf] - acc).max() < 1e-9 * np.abs(acc).max()
-    assert np.abs(s.drho[:nf] - drho).max() < 1e-9 * np.abs(drho).max()
-    assert np.abs(s.xsph[:nf] - xsph).max() < 1e-9 * np.abs(xsph).max()
-    assert np.abs(s.drho[nf:na] - drho_b).max() < 1e-9 * np.abs(drho_b).max()
+    acc, drho, xsph = _reference_rates(s)  # every active row (acc and xsph meaningful for fluid rows)
+    assert np.abs(s.acc[:nf] - acc[:nf]).max() < 1e-9 * np.abs(acc[:nf]).max()
+    assert np.abs(s.drho[:nf] - drho[:nf]).max() < 1e-9 * np.abs(drho[:nf]).max()
+    assert np.abs(s.xsph[:nf] - xsph[:nf]).max() < 1e-9 * np.abs(xsph[:nf]).max()
+    assert np.abs(s.drho[nf:na] - drho[nf:na]).max() < 1e-9 * np.abs(drho[nf:na]).max()

@@ -12,11 +12,13 @@ SCHEMA changes (a test checks that it is current).
 import json
 from pathlib import Path
 
+from .profiles import PROFILES
 from .schema import REQUIRED, SCHEMA, F, ListOf, OneOf, Vec
 
 PATH = Path(__file__).with_name("scene.schema.json")
 ID = "https://github.com/sph-ros/sph_ros/scene.schema.json"
 TYPES = {float: "number", int: "integer", bool: "boolean", str: "string"}
+PROFILED = {key for fields in PROFILES.values() for key in fields}  # (section, field) a profile fills when null
 
 
 def json_schema():
@@ -84,8 +86,15 @@ def _node(spec, path):
     if spec.pattern is not None:
         out["pattern"] = f"^{spec.pattern.pattern}$"
     out["description"] = spec.allowed()
-    if spec.nullable:
-        out = {"anyOf": [out, {"type": "null"}]}
+    if spec.nullable:  # null as one more value, so that a bad value is reported by its own keyword
+        if "enum" in out:
+            out["enum"] = out["enum"] + [None]
+        else:
+            out["type"] = [out["type"], "null"]
+        if not out["description"].endswith(" or null"):
+            out["description"] += " or null"
+        if tuple(path.split(".")) in PROFILED:
+            out["description"] += " (null: the value of physics.profile)"
     if spec.default is not REQUIRED:
         out["default"] = spec.default
     return out
