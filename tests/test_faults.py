@@ -13,11 +13,12 @@ import time
 from pathlib import Path
 
 import pytest
+from mcap.reader import make_reader
 
 from sph_ros import exit_codes
 from sph_ros.io import messages as m
 from sph_ros.io import topics as tp
-from sph_ros.io.mcap_log import read_messages, recover
+from sph_ros.io.mcap_log import read_messages, recover, time_origin
 from sph_ros.run import run
 from tests.test_bad_input import BASE
 
@@ -416,7 +417,8 @@ def test_recover_keeps_every_chunk_before_a_flipped_byte(tmp_path, where):
     from sph_ros.io.mcap_log import Rosbag2Log
 
     folder = tmp_path / "log"
-    with Rosbag2Log(folder, chunk_size=4096) as log:
+    origin = 1_750_000_000_000_000_000  # the wall-clock time a run started: its log's time origin
+    with Rosbag2Log(folder, chunk_size=4096, time_origin_ns=origin) as log:
         log.add_topic("/a", m.TYPES["float64"])
         for i in range(3000):
             log.write("/a", i * 1e-3, m.float64(float(i)))
@@ -438,6 +440,11 @@ def test_recover_keeps_every_chunk_before_a_flipped_byte(tmp_path, where):
     assert f"stopped at byte {start} of {len(data)}" in rec.describe() and f"chunk {k + 1}" in rec.describe()
     got = list(read_messages(folder))  # now a valid bag holding exactly the messages before the damage
     assert len(got) == kept and [x.log_time for x in got] == [round(i * 1e6) for i in range(kept)]
+    assert time_origin(folder) == origin  # salvaged with its time origin, the old record not copied twice
+    with open(path, "rb") as f:
+        r = make_reader(f)
+        assert [md.name for md in r.iter_metadata()].count("sph_ros_time_origin") == 1
+        assert [msg.log_time for _, _, msg in r.iter_messages()][:3] == [origin + i * 10 ** 6 for i in range(3)]
 
 
 def test_signal_during_the_first_step_the_jit_compile(tmp_path, monkeypatch):
