@@ -15,6 +15,7 @@ COMMANDS = {
     "recover": ("sph_ros.node.recover", "rewrite a log cut off by a hard kill as a valid rosbag2 folder"),
     "validate": ("sph_ros.validation.command", "run the validation cases at several resolutions: report.md, results.json, plots"),
     "sweep": ("sph_ros.sweep", "run a grid of scene variants on Dask: one table and force/moment plots"),
+    "schema": ("sph_ros.scene.jsonschema", "print the JSON Schema of scene files (--write: regenerate it)"),
 }
 
 ROS_ARGS = ("solver", "controller", "replay")  # the commands that take --ros-args ...

@@ -2,40 +2,107 @@
 the rosbag2/MCAP log of every logged topic, the Rerun mirror, and a CSV of the measurements. Which
 topic is logged and how it is mirrored comes from the topic registry (sph_ros.io.topics)."""
 import csv
+import os
+import socket
 import time
 
 from . import messages as msg
 from .mcap_log import Rosbag2Log
 
 
+RERUN_PORT = 9876  # RerunLog's default server port
+FLUSH_EVERY_S = 5.0  # wall seconds between checks that the recording's writer is still alive
+
+
 class Outputs:
+    """The run's files. `required` names the files the scene asks for ("log", "recording.rrd",
+    "measurements.csv"): a failure of one of them fails the run (an OSError from the call that found
+    it). A live Rerun stream (connect/serve) that fails only goes in `errors` as a warning. close()
+    never raises: it returns [(what, error)] for the outputs it could not close."""
+
     def __init__(self, scene, out_dir, topics, rerun_path=None, rerun_connect=None, rerun_serve=False):
         """topics: the scene's sph_ros.io.topics.SceneTopics."""
         self.scene = scene
         self.out_dir = out_dir
         self.topics = topics
-        o = scene["output"]
+        o = scene.output
         self.log = None
         self.rerun = None
-        if o["mcap"]:
-            # log time = the wall-clock time the run started + simulated time: tools show the date
-            self.log = Rosbag2Log(out_dir / "log", time_origin_ns=time.time_ns())
-            for name, topic in topics.logged():
-                self.log.add_topic(name, topic.type, topic.qos_profile)
-        if o["rerun"] or rerun_connect or rerun_serve:
-            from .rerun_log import RerunLog  # imported only when a recording is asked for
-            self.rerun = RerunLog(path=rerun_path or (out_dir / "recording.rrd" if o["rerun"] else None),
-                                  connect=rerun_connect, serve=rerun_serve, app_id=f"sph_ros_{scene['name']}")
-        self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
+        self._csv_file = None
         self._csv = None
+        self.required = set()
+        self.errors = []  # (what, message) noted during the run
+        self._rerun_file = bool(o.rerun)
+        self._rerun_live = bool(rerun_connect or rerun_serve)
+        self._next_flush = time.monotonic() + FLUSH_EVERY_S
+        try:
+            if o.mcap:
+                self.required.add("log")
+                # log time = the wall-clock time the run started + simulated time: tools show the date
+                self.log = Rosbag2Log(out_dir / "log", time_origin_ns=time.time_ns())
+                for name, topic in topics.logged():
+                    self.log.add_topic(name, topic.type, topic.qos_profile)
+            self.required.add("measurements.csv")
+            self._csv_file = open(out_dir / "measurements.csv", "w", newline="")
+            if o.rerun or rerun_connect or rerun_serve:
+                path = rerun_path or (out_dir / "recording.rrd" if o.rerun else None)
+                if o.rerun:
+                    self.required.add("recording.rrd")
+                self.rerun = _rerun_log(path, rerun_connect, rerun_serve, f"sph_ros_{scene.name}")
+        except BaseException:
+            self.close()
+            raise
 
     def write(self, name, t, cdr):
         """Log one message already serialised on its (resolved) topic, and mirror it to Rerun."""
         topic, instance = self.topics.by_name[name]
         if self.log and topic.logged:
             self.log.write(name, t, cdr)
-        if self.rerun and topic.mirror:
-            topic.mirror(self.rerun, t, msg.decode(topic.type, cdr), instance)
+        if self.rerun is not None and topic.mirror:
+            self._rr(topic.mirror, t, msg.decode(topic.type, cdr), instance)
+
+    def _rr(self, mirror, *args):
+        """`mirror(rerun, *args)` on the Rerun stream; every FLUSH_EVERY_S also a flush of a file-only
+        recording (a live stream is never waited for), which is where a dead file writer (a full disk)
+        shows: the recording's failure ends the run, a live stream's is noted."""
+        if self.rerun is None:
+            return
+        try:
+            mirror(self.rerun, *args)
+            if not self._rerun_live and time.monotonic() >= self._next_flush:
+                self._next_flush = time.monotonic() + FLUSH_EVERY_S
+                self.rerun.rec.flush()
+        except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
+            self._rerun_failed(e)
+
+    def _rerun_failed(self, e):
+        rerun, self.rerun = self.rerun, None
+        try:
+            rerun.close()
+        except Exception:  # noqa: BLE001 (it failed already)
+            pass
+        why = f"{e}{self._disk_note()}"
+        if self._rerun_part(e) == "recording.rrd":
+            raise OSError(f"writing recording.rrd: {why}") from e
+        self.errors.append(("rerun stream", why))
+
+    def _rerun_part(self, e):
+        """Which part of the Rerun output an error is about: the file, or the live stream (one stream
+        feeds both; rerun's file writer names itself, a connection or a server names its URI)."""
+        if not self._rerun_file:
+            return "rerun stream"
+        if not self._rerun_live:
+            return "recording.rrd"
+        text = str(e).lower()
+        return "recording.rrd" if any(w in text for w in ("file", "space", "os error", "disk")) else "rerun stream"
+
+    def _disk_note(self):
+        try:
+            st = os.statvfs(self.out_dir)
+        except OSError:
+            return ""
+        free = st.f_bavail * st.f_frsize
+        return f" (the disk is full: {free} bytes free in {self.out_dir})" if free < (1 << 20) else ""
 
     def sample(self, rec):
         """One row of measurements.csv."""
@@ -46,13 +113,95 @@ class Outputs:
         self._csv.writerow(row)
 
     def close(self):
-        """Close every file; safe to call twice, and on the way out of a failed run."""
+        """Close every file (each on its own: one failing does not keep the others open); safe to call
+        twice. Returns [(what, error)] for those that failed to close."""
+        failed = []
         if self.log:
-            self.log.close()
+            try:
+                self.log.close()
+            except Exception as e:  # noqa: BLE001 (e.g. the disk is full)
+                failed.append(("log", str(e)))
         if self.rerun:
-            self.rerun.close()
-        if not self._csv_file.closed:
-            self._csv_file.close()
+            rerun, self.rerun = self.rerun, None
+            try:
+                rerun.close()
+                if getattr(rerun, "reusable", False):
+                    _STREAMS[rerun.app_id] = rerun.rec  # the next run of this process takes it
+            except Exception as e:  # noqa: BLE001 (rerun raises RuntimeError for I/O)
+                failed.append((self._rerun_part(e), f"{e}{self._disk_note()}"))
+        if self._csv_file is not None and not self._csv_file.closed:
+            try:
+                self._csv_file.close()
+            except OSError as e:
+                failed.append(("measurements.csv", str(e)))
+        return failed
+
+
+# Rerun streams kept for reuse, by application id. rerun-sdk does not give back what a recording stream
+# took when it is closed and dropped (0.5 MB a stream, 1.2 MB with its blueprint, measured with 0.41): a
+# node reset every few seconds would grow without bound. A file-only recording (no viewer connection,
+# no server) therefore reuses the stream of the previous run of the same scene in this process, with a
+# new file sink; the first file carries the blueprint, later ones have it beside them (blueprint.rbl,
+# open both in the viewer). The files of one process's runs share the stream's recording id.
+_STREAMS = {}
+_BLUEPRINTS = {}  # application id -> the blueprint as .rbl bytes
+_SERVED = set()  # ports a Rerun server of this process has bound (an earlier episode's may linger)
+
+
+def _rerun_log(path, connect, serve, app_id):
+    from .rerun_log import RerunLog  # imported only when a recording is asked for
+
+    if path is None or connect or serve:
+        log = RerunLog(path=path, connect=connect, serve=serve, port=RERUN_PORT, app_id=app_id)
+        if serve:
+            _SERVED.add(RERUN_PORT)
+        return log
+    rec = _STREAMS.pop(app_id, None)
+    if rec is None:
+        log = RerunLog(path=path, app_id=app_id)
+    else:
+        import rerun as rr
+
+        log = RerunLog.__new__(RerunLog)
+        log.url, log.rec, log._closed = None, rec, False
+        rec.set_sinks(rr.FileSink(os.fspath(path)))
+        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        with open(os.path.join(os.path.dirname(os.fspath(path)), "blueprint.rbl"), "wb") as f:
+            f.write(_blueprint_bytes(app_id))
+    log.reusable, log.app_id = True, app_id
+    return log
+
+
+def _blueprint_bytes(app_id):
+    if app_id not in _BLUEPRINTS:
+        from rerun.blueprint.api import create_in_memory_blueprint
+
+        from .blueprint import blueprint
+        from .topics import SERIES_ROOTS
+
+        _BLUEPRINTS[app_id] = create_in_memory_blueprint(application_id=app_id,
+                                                         blueprint=blueprint(SERIES_ROOTS)).drain_as_bytes()
+    return _BLUEPRINTS[app_id]
+
+
+def check_port_free(port, host="127.0.0.1"):
+    """Raise OutputError when host:port is taken (a Rerun server would fail only in its own thread,
+    after the run had started). A port this process served before (the previous episode of a node
+    that was reset) is not checked: its server is the one going away."""
+    from ..outdir import OutputError
+
+    if port in _SERVED:
+        return
+
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # a port in TIME_WAIT is free
+        s.bind((host, port))
+    except OSError as e:
+        raise OutputError(f"rerun_serve: port {port} on {host} is in use ({e.strerror or e}); stop what holds "
+                          "it (another run's viewer server?) or run without rerun_serve") from None
+    finally:
+        s.close()
 
 
 def flatten(rec):

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../scene/scene.schema.json
 name: hydrostatic_2d
 description: >
   Validation of the measurements against hydrostatics: water 0.5 m deep at rest, started from the

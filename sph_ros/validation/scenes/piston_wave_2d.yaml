@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../scene/scene.schema.json
 name: piston_wave_2d
 description: >
   Validation of the wavemaker and the gauges against linear wavemaker theory: a piston (at rest at

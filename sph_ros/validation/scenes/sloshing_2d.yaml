@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../scene/scene.schema.json
 name: sloshing_2d
 description: >
   First sloshing mode of a closed rectangular tank, 1 m long with water 0.5 m deep, released at t = 0
