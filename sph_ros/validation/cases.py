@@ -265,6 +265,7 @@ def _sloshing(scene, records, tracks):
                        "volume_drift": float(np.max(np.abs(volume / volume[0] - 1.0)))},
             "values": {"period_linear_s": period_lin, "period_s": period, "depth_m": depth,
                        "energy_rise_over_sloshing_energy": float(np.max(energy - energy[0]) / e_slosh),
+                       "energy_rise_over_initial_energy": float(np.max(energy - energy[0]) / energy[0]),
                        "energy_lost_over_sloshing_energy": float((energy[0] - energy[-1]) / e_slosh),
                        "t_energy_s": float(te[-1])},
             "curves": {"xlabel": "t [s]", "ylabel": "eta [m]", "lines": lines, "refs": refs}}
