@@ -102,6 +102,26 @@ def test_clocks_and_commands_do_not_cross(tanks):
     assert listener.call("/tank1/sph/resume")[0]
 
 
+def test_a_burst_of_resets_is_answered(tanks):
+    """Twenty sph/reset calls at once: every caller gets an answer; calls that wait together share one
+    reset (so the burst does not queue twenty episodes one behind the other)."""
+    from std_srvs.srv import Trigger
+
+    listener = tanks["listener"]
+    clients = [listener.node.create_client(Trigger, "/tank1/sph/reset") for _ in range(20)]
+    try:
+        assert all(c.wait_for_service(timeout_sec=30.0) for c in clients)
+        futures = [c.call_async(Trigger.Request()) for c in clients]
+        listener.wait_until(lambda: all(f.done() for f in futures), 60, "an answer to every reset")
+        answers = [f.result() for f in futures]
+        assert all(a.success for a in answers), [a.message for a in answers if not a.success]
+        episodes = {a.message.split("episode ")[1].split(" ")[0] for a in answers}
+        assert len(episodes) < 20  # calls made together were served by one reset
+    finally:
+        for c in clients:
+            listener.node.destroy_client(c)
+
+
 def test_each_log_holds_its_own_tank(tanks):
     # SIGHUP (a closed terminal) ends a node as SIGTERM does: a clean log and exit code 0
     for (name, proc), sig in zip(tanks["procs"].items(), (signal.SIGTERM, signal.SIGHUP)):

@@ -34,7 +34,8 @@ from .. import ros_env
 ros_env.apply_defaults()
 
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+from rclpy.callback_groups import ReentrantCallbackGroup  # noqa: E402
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor  # noqa: E402
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.serialization import deserialize_message  # noqa: E402
@@ -51,6 +52,7 @@ from .commands import CommandInbox  # noqa: E402
 from .ros_types import message_class, qos_profile  # noqa: E402
 
 SERVICE_WAIT_S = 10.0
+EXECUTOR_THREADS = 4  # service calls wait for the solver thread side by side
 CONFIGURE_WAIT_S = 300.0  # loading a scene may compile the Numba kernels
 RTF_WARN = 0.9  # /diagnostics warns below this fraction of the real-time factor asked for
 
@@ -130,8 +132,10 @@ class SolverBase:
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._requests = queue.Queue()
         self._wake = threading.Event()
+        services = ReentrantCallbackGroup()  # a burst of calls waits side by side, not one behind the other
         for kind in ("pause", "resume", "reset"):
-            self.create_service(Trigger, f"sph/{kind}", functools.partial(self._on_service, kind))
+            self.create_service(Trigger, f"sph/{kind}", functools.partial(self._on_service, kind),
+                                callback_group=services)
         self.cfg = None
         self.scene = None
         self.sim = None
@@ -319,7 +323,7 @@ class SolverBase:
     # --- the solver loop (main thread) ----------------------------------------------------------------
     def run(self):
         """Step until the end of the run or a stop signal; returns the exit code."""
-        executor = SingleThreadedExecutor(context=self.context)
+        executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS, context=self.context)
         executor.add_node(self)
         spinner = threading.Thread(target=self._spin, args=(executor,), daemon=True)
         spinner.start()
@@ -438,13 +442,27 @@ class SolverBase:
 
     # --- requests (served in the solver thread) -------------------------------------------------------
     def _serve_requests(self):
+        """Run the queued requests in order; reset requests that queued up while one waited are served by
+        that one reset (a burst of sph/reset calls starts one new episode, and every caller is answered)."""
         while not self._requests.empty():
             kind, done, result = self._requests.get()
+            joined = []
+            if kind == "reset":
+                pending = []
+                while not self._requests.empty():
+                    pending.append(self._requests.get())
+                joined = [r for r in pending if r[0] == "reset"]
+                for r in pending:
+                    if r[0] != "reset":
+                        self._requests.put(r)  # served after the reset, in their order
             try:
                 result["ok"], result["message"] = getattr(self, f"_do_{kind}")()
             except Exception as e:  # a bad scene or parameter at configure: the caller says why
                 result["ok"], result["message"] = False, f"{type(e).__name__}: {e}"
             done.set()
+            for _, other_done, other in joined:
+                other["ok"], other["message"] = result["ok"], result["message"] + " (one reset for calls made together)"
+                other_done.set()
 
     def _answer_pending(self, message):
         while not self._requests.empty():
