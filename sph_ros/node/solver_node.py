@@ -1,8 +1,9 @@
 """`sph-ros solver` / `ros2 run sph_ros solver`: the SPH co-simulation node, plain or managed.
 
-The solver runs in the main thread; an executor thread serves the command subscriptions, the
-parameter services and the sph/pause, sph/resume, sph/reset services (std_srvs/Trigger), and hands
-every request that touches the run to the solver thread. Every message is built once as CDR by
+The solver runs in the main thread; a multi-threaded executor serves the command subscriptions, the
+parameter services and the sph/pause, sph/resume, sph/reset services (std_srvs/Trigger, in a
+reentrant group, so calls made together wait side by side), and hands every request that touches
+the run to the solver thread. Every message is built once as CDR by
 sph_ros.simulation.Simulation from the topic registry (sph_ros.io.topics), published as those bytes
 and logged, so the node and the headless `sph-ros run` share one pipeline and leave the same files.
 
