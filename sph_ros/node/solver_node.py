@@ -36,6 +36,7 @@ ros_env.apply_defaults()
 
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.callback_groups import ReentrantCallbackGroup  # noqa: E402
+from rclpy.qos import QoSProfile  # noqa: E402
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor  # noqa: E402
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn  # noqa: E402
 from rclpy.node import Node  # noqa: E402
@@ -54,6 +55,7 @@ from .ros_types import message_class, qos_profile  # noqa: E402
 
 SERVICE_WAIT_S = 10.0
 EXECUTOR_THREADS = 4  # service calls wait for the solver thread side by side
+SERVICE_QOS = QoSProfile(depth=100)  # service requests kept while the callbacks are busy (rclpy default: 10)
 CONFIGURE_WAIT_S = 300.0  # loading a scene may compile the Numba kernels
 RTF_WARN = 0.9  # /diagnostics warns below this fraction of the real-time factor asked for
 
@@ -134,9 +136,9 @@ class SolverBase:
         self._requests = queue.Queue()
         self._wake = threading.Event()
         services = ReentrantCallbackGroup()  # a burst of calls waits side by side, not one behind the other
-        for kind in ("pause", "resume", "reset"):
+        for kind in ("pause", "resume", "reset"):  # keep every request of a burst: the default keeps 10
             self.create_service(Trigger, f"sph/{kind}", functools.partial(self._on_service, kind),
-                                callback_group=services)
+                                qos_profile=SERVICE_QOS, callback_group=services)
         self.cfg = None
         self.scene = None
         self.sim = None
