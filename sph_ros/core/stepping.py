@@ -8,9 +8,9 @@
 
 Variable dt for all three: dt = CFL min(sqrt(h / |a|), h / (c + max |mu|)) (Monaghan 1992), from the
 last rates. A fixed dt must stay below acoustic_cfl h / c0: the linear stability limit of each
-scheme on an undamped oscillation, omega dt < 2 for the kick-drift-kick and drift-kick-drift pairs
-and omega dt < 1 for the leapfrog over 2 dt, with omega ~ c0 / h and a margin of 5 (PC and
-symplectic: 0.4) and of 2.5 (Verlet: 0.4 / 2 = 0.2).
+scheme on an undamped oscillation, omega dt < 2 for the predictor-corrector and the drift-kick-drift
+pair and omega dt < 1 for the leapfrog over 2 dt, with omega ~ c0 / h and a margin of 5 on each
+(0.4 for the predictor-corrector and symplectic, 0.2 for Verlet).
 """
 import numpy as np
 
