@@ -7,10 +7,12 @@
   at the half step, from a state extrapolated with the last rates.
 
 Variable dt for all three: dt = CFL min(sqrt(h / |a|), h / (c + max |mu|)) (Monaghan 1992), from the
-last rates. A fixed dt must stay below acoustic_cfl h / c0: the linear stability limit of each
-scheme on an undamped oscillation, omega dt < 2 for the predictor-corrector and the drift-kick-drift
-pair and omega dt < 1 for the leapfrog over 2 dt, with omega ~ c0 / h and a margin of 5 on each
-(0.4 for the predictor-corrector and symplectic, 0.2 for Verlet).
+last rates. A fixed dt must stay below acoustic_cfl h / c0, with omega ~ c0 / h the fastest acoustic
+frequency: the drift-kick-drift pair is stable on an undamped oscillation for omega dt < 2 and the
+leapfrog over 2 dt for omega dt < 1, so with a margin of 5, 0.4 (symplectic) and 0.2 (Verlet); the
+predictor-corrector (explicit midpoint) grows an undamped oscillation by 1 + (omega dt)^4 / 8 a step
+at any dt, which the artificial viscosity outweighs: 0.4, the seed's limit, which the stability
+suite's dt sweep brackets (stable at 1x, caught at 1.5x).
 """
 import numpy as np
 
