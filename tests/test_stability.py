@@ -69,5 +69,5 @@ def test_table_written(rows, tmp_path):
 def test_every_group_of_the_issue_has_rows():
     groups = {c.group for c in CASES}
     assert {"stiff equation of state", "fixed dt sweep", "resolution", "violent impact", "extreme wavemaker",
-            "long rest", "thin layers", "stabilisers"} <= groups
+            "long rest", "thin layers", "stabilisers", "scheme profiles"} <= groups
     assert all(c.expect in (STABLE, REFUSED, EITHER) or isinstance(c.expect, tuple) for c in cases())

@@ -183,6 +183,23 @@ def cases():
                          both=["physics.density_diffusion=0.1", f"physics.diffusion_variant={d}"]))
     rows.append(Case("1 cm wet bed", "thin layers", "wet_bed", "column onto a 1 cm wet bed, two particles deep",
                      STABLE, checks=(_hammer(10), NO_LEAK)))
+    known_still = {"modern": "spurious speeds reach 1.06% of sqrt(gH) (dx = 2 cm), against the 1% criterion",
+                   "modern + mDBC": "spurious speeds reach 1.61% of sqrt(gH) (dx = 2 cm), against the 1% criterion"}
+    known_piston = {"modern": "2 fluid particles end up past the piston face at t = 2.2 s (dx = 2 cm); the seed's "
+                              "scheme keeps them out on this row",
+                    "modern + mDBC": "the run is stopped by the time-step guard at t = 2.37 s (energy x 220 first): "
+                                     "mDBC with a moving piston is not stable yet; not diagnosed"}
+    for label, extra in (("modern", []), ("modern + mDBC", ["boundary.method=mdbc"])):
+        ov = ["physics.profile=modern", *extra]
+        rows.append(Case(f"{label}: H = 0.6 m onto a wall", "scheme profiles", "tall_dam_break_wall",
+                         f"tall dam break onto a wall under the {label} scheme", STABLE, both=ov,
+                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK)))
+        rows.append(Case(f"{label}: still water 10 s", "scheme profiles", "still_water",
+                         f"0.2 m of still water for 10 s under the {label} scheme", STABLE, both=ov,
+                         full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=known_still[label]))
+        rows.append(Case(f"{label}: piston waves", "scheme profiles", "wave_flume",
+                         f"the flume's piston waves under the {label} scheme", STABLE, both=ov,
+                         quick=["time.t_end=3.0"], checks=(NO_LEAK,), known=known_piston[label]))
     rows.append(Case("1 cm wet bed, 3D", "thin layers", "wet_bed_3d",
                      "3D slice of the seed's 3D case: column onto a 1 cm wet bed, one particle deep", STABLE,
                      full=["resolution.dx=0.005"], checks=(_hammer(10), NO_LEAK)))
