@@ -93,10 +93,6 @@ WENDLAND_C2 = Kernel("wendland_c2", WENDLAND, 2.0, (0.75, 7.0 / (4.0 * math.pi),
                      wendland_shape, wendland_dshape)
 KERNELS = {k.name: k for k in (CUBIC_SPLINE, WENDLAND_C2)}
 
-# The cubic spline's alpha_D (eq. 9), for code written for the seed's kernel.
-NORM_2D = CUBIC_SPLINE.norms[1]
-NORM_3D = CUBIC_SPLINE.norms[2]
-
 
 def by_name(name):
     try:

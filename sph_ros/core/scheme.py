@@ -7,7 +7,6 @@ recompile). Adding an option touches its schema line (scene/schema.py), its fiel
 """
 from typing import NamedTuple
 
-INTEGRATORS = ("predictor_corrector", "verlet", "symplectic")
 DIFFUSION = ("none", "molteni", "fourtakas")
 
 

@@ -187,10 +187,9 @@ class Solver:
 
     def face_pressures(self):
         """mDBC: the pressure (eq. 14) at the face point of every active boundary row (NaN for fluid rows)."""
-        s = self.setup
         out = np.full(self.n_active, np.nan)
-        face = np.nan_to_num(self.face_rho[self.n_fluid:self.n_active], nan=s.rho0)  # a dry face: no load
-        out[self.n_fluid:] = s.b * ((face / s.rho0) ** s.gamma - 1.0)
+        face = np.nan_to_num(self.face_rho[self.n_fluid:self.n_active], nan=self.setup.rho0)  # a dry face: no load
+        out[self.n_fluid:] = self._tait(face)
         return out
 
     def time_step_bound(self):
@@ -299,8 +298,12 @@ class Solver:
 
     def pressures(self):
         """Pressure of every active particle by eq. 14 (refreshed from the current density)."""
+        return self._tait(self.p.rho[:self.n_active])
+
+    def _tait(self, rho):
+        """P = B [(rho/rho0)^gamma - 1] (eq. 14) of an array of densities."""
         s = self.setup
-        return s.b * ((self.p.rho[:self.n_active] / s.rho0) ** s.gamma - 1.0)
+        return s.b * ((rho / s.rho0) ** s.gamma - 1.0)
 
     def is_piston(self):
         return self.p.kind[:self.n_active] == PISTON

@@ -8,6 +8,7 @@ import math
 from numba import njit
 
 from .kernel import by_name, dshape_of, shape_of
+from .scheme import DIFFUSION
 
 
 @njit(cache=True, inline="always")
@@ -42,7 +43,6 @@ NO_DIFFUSION, MOLTENI, FOURTAKAS = 0, 1, 2  # delta-SPH variants (core/scheme.py
 
 def constants(scheme):
     """(kernel id, diffusion id, tensile): the compile-time constants of one Scheme's pair loops."""
-    from .scheme import DIFFUSION
     return by_name(scheme.kernel).kid, DIFFUSION.index(scheme.diffusion), bool(scheme.tensile)
 
 

@@ -7,7 +7,7 @@ import math
 import re
 
 from ..core.mdbc import VELOCITY
-from ..core.scheme import INTEGRATORS
+from ..core.stepping import INTEGRATORS
 from .profiles import PROFILE_NAMES
 
 REQUIRED = object()
@@ -129,7 +129,7 @@ SCHEMA = {
         "t_end": F(float, lo=0.0, lo_open=True, hi=1e6),
         "dt": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
         "cfl": F(float, 0.2, lo=0.0, lo_open=True, hi=1.0),
-        "integrator": F(str, None, choices=INTEGRATORS, nullable=True),  # null: the profile's
+        "integrator": F(str, None, choices=tuple(INTEGRATORS), nullable=True),  # null: the profile's
         "verlet_steps": F(int, 40, lo=2, hi=10000),
         "allow_unstable_dt": F(bool, False),
     },
