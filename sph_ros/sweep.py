@@ -344,11 +344,14 @@ def plot(doc, runs, rows, out):
 
 # --- the driver ----------------------------------------------------------------------------------
 def local_cluster(workers, threads):
-    """A Dask cluster of `workers` processes on this machine, listening on loopback only."""
+    """A Dask cluster of `workers` processes on this machine, listening on loopback only; returned once
+    every worker has registered with the scheduler (on a loaded machine the second one can come late)."""
     from distributed import LocalCluster
 
-    return LocalCluster(host="127.0.0.1", dashboard_address=None, processes=True, n_workers=workers,
-                        threads_per_worker=1, env={"NUMBA_NUM_THREADS": str(threads)})
+    cluster = LocalCluster(host="127.0.0.1", dashboard_address=None, processes=True, n_workers=workers,
+                           threads_per_worker=1, env={"NUMBA_NUM_THREADS": str(threads)})
+    cluster.wait_for_workers(workers, timeout=120)
+    return cluster
 
 
 def run_sweep(path, out=None, scheduler=None, profile=None, workers=2, threads=1, log=print):
