@@ -12,7 +12,6 @@ physics:
   alpha: 0.05           # SPHysics dam-break value
 time:
   t_end: 0.6
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [0.8, 0.45]

@@ -15,7 +15,6 @@ physics:
   alpha: 0.05
 time:
   t_end: 10.0
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [6.0, 0.8]

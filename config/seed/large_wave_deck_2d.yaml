@@ -22,7 +22,6 @@ physics:
   alpha: 0.05
 time:
   t_end: 4.0
-  cfl: 0.2
 tank:
   min: [-0.4, 0.0]
   max: [8.6, 1.0]

@@ -14,7 +14,6 @@ physics:
   alpha: 0.01
 time:
   t_end: 1.2
-  cfl: 0.2
 tank:
   min: [0.0, 0.0, 0.0]
   max: [1.6, 0.61, 0.75]

@@ -11,7 +11,6 @@ physics:
   alpha: 0.05
 time:
   t_end: 0.5
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [0.8, 0.45]

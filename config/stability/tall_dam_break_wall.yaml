@@ -11,7 +11,6 @@ physics:
   alpha: 0.05
 time:
   t_end: 1.0
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [1.6, 0.9]

@@ -12,7 +12,6 @@ physics:
   alpha: 0.05
 time:
   t_end: 4.0
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [2.4, 0.6]

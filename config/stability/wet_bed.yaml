@@ -11,7 +11,6 @@ physics:
   reference_depth: 0.15
 time:
   t_end: 0.5
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [1.0, 0.3]

@@ -12,7 +12,6 @@ physics:
   reference_depth: 0.15
 time:
   t_end: 0.4
-  cfl: 0.2
 tank:
   min: [0.0, 0.0, 0.0]
   max: [0.6, 0.1, 0.3]

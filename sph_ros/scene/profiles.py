@@ -7,6 +7,9 @@
   with delta = 0.1, no XSPH (as DualSPHysics), and the symplectic (position Verlet) integrator: one
   rate evaluation per step like Verlet, but second order in dt where Verlet's periodic first-order
   step makes it first order (tests/test_integrators.py; the measurements in docs/validation.md).
+  Its variable step takes CFL 0.3 where the seed's takes 0.2: the quick validation's errors are the
+  same at 0.2, 0.3 and 0.4 (docs/validation.md), and 0.3 is the largest at which the stability
+  suite's modern rows run as at 0.2 (at 0.4 mDBC's impact onto a wall is caught).
 
 A field set in the scene (or by an override) wins over its profile.
 """
@@ -18,6 +21,7 @@ PROFILES = {
              ("physics", "diffusion_variant"): "molteni",
              ("physics", "xsph_eps"): 0.5,
              ("time", "integrator"): "predictor_corrector",
+             ("time", "cfl"): 0.2,
              ("boundary", "method"): "dbc"},
     "modern": {("resolution", "kernel"): "wendland_c2",
                ("resolution", "h_over_dx"): 1.414,
@@ -25,6 +29,7 @@ PROFILES = {
                ("physics", "diffusion_variant"): "fourtakas",
                ("physics", "xsph_eps"): 0.0,
                ("time", "integrator"): "symplectic",
+               ("time", "cfl"): 0.3,
                ("boundary", "method"): "dbc"},
 }
 PROFILE_NAMES = tuple(PROFILES)

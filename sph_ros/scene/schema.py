@@ -128,7 +128,7 @@ SCHEMA = {
     "time": {
         "t_end": F(float, lo=0.0, lo_open=True, hi=1e6),
         "dt": F(float, None, lo=0.0, lo_open=True, hi=10.0, nullable=True),
-        "cfl": F(float, 0.2, lo=0.0, lo_open=True, hi=1.0),
+        "cfl": F(float, None, lo=0.0, lo_open=True, hi=1.0, nullable=True),  # null: the profile's
         "integrator": F(str, None, choices=tuple(INTEGRATORS), nullable=True),  # null: the profile's
         "verlet_steps": F(int, 40, lo=2, hi=10000),
         "allow_unstable_dt": F(bool, False),

@@ -34,6 +34,7 @@ class Case:
     sample_every: float | None = None  # sampling of speed and surface (s)
     checks: tuple = ()  # (row key, upper bound on its absolute value, why that bound)
     known: str = ""  # why a check fails today (the test expects that failure until it is fixed)
+    known_full: str = ""  # why a check fails today at the full suite's resolution only
     full_only: bool = False  # run by the full suite only
 
     def scene_path(self):
@@ -183,17 +184,22 @@ def cases():
                          both=["physics.density_diffusion=0.1", f"physics.diffusion_variant={d}"]))
     rows.append(Case("1 cm wet bed", "thin layers", "wet_bed", "column onto a 1 cm wet bed, two particles deep",
                      STABLE, checks=(_hammer(10), NO_LEAK)))
-    known_still = {"modern": "spurious speeds reach 1.06% of sqrt(gH) (dx = 2 cm), against the 1% criterion",
-                   "modern + mDBC": "spurious speeds reach 1.61% of sqrt(gH) (dx = 2 cm), against the 1% criterion"}
-    known_piston = {"modern": "2 fluid particles end up past the piston face at t = 2.2 s (dx = 2 cm); the seed's "
-                              "scheme keeps them out on this row",
-                    "modern + mDBC": "the run is stopped by the time-step guard at t = 2.37 s (energy x 220 first): "
-                                     "mDBC with a moving piston is not stable yet; not diagnosed"}
+    known_still = {"modern": "spurious speeds reach 1.06% of sqrt(gH) at dx = 2 cm and 1.18% at 1 cm, against the "
+                             "1% criterion",
+                   "modern + mDBC": "spurious speeds reach 1.6% of sqrt(gH) at dx = 2 cm and 1.9% at 1 cm, against "
+                                    "the 1% criterion"}
+    known_piston = {"modern": "2 fluid particles end up past the piston face by t = 2.2 s in 3 s (dx = 2 cm), 5 in "
+                              "the full 10 s; the seed's scheme keeps them out on this row",
+                    "modern + mDBC": ""}
+    known_wall = {"modern": "",
+                  "modern + mDBC": "at dx = 1 cm a particle's density leaves the allowed band at t = 0.20 s (CFL 0.3, "
+                                   "the modern profile's); at CFL 0.2 the run goes on, compressed to 0.46 rho0 "
+                                   "against the 0.3 bound; mDBC under a violent impact is not yet robust"}
     for label, extra in (("modern", []), ("modern + mDBC", ["boundary.method=mdbc"])):
         ov = ["physics.profile=modern", *extra]
         rows.append(Case(f"{label}: H = 0.6 m onto a wall", "scheme profiles", "tall_dam_break_wall",
                          f"tall dam break onto a wall under the {label} scheme", STABLE, both=ov,
-                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK)))
+                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK), known_full=known_wall[label]))
         rows.append(Case(f"{label}: still water 10 s", "scheme profiles", "still_water",
                          f"0.2 m of still water for 10 s under the {label} scheme", STABLE, both=ov,
                          full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=known_still[label]))

@@ -15,7 +15,6 @@ physics:
   alpha: 0.01          # the seed's 3D value: at 0.05 the artificial viscosity (nu ~ alpha h c0 / 8)
 time:
   t_end: 6.0
-  cfl: 0.2
 tank:
   min: [-0.3, 0.0]
   max: [4.5, 0.6]

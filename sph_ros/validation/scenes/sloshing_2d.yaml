@@ -15,7 +15,6 @@ physics:
   reference_depth: 0.5
 time:
   t_end: 4.0
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [1.0, 0.8]

@@ -14,7 +14,6 @@ physics:
   alpha: 0.05
 time:
   t_end: 0.8
-  cfl: 0.2
 tank:
   min: [0.0, 0.0]
   max: [0.584, 0.45]
