@@ -138,22 +138,24 @@ def _reference_rates(s, pos=None, vel=None, rho=None):
     return acc, drho, xsph
 
 
-SCHEMES = [  # (kernel, delta-SPH variant, tensile): every option of the pair loops
-    ("cubic_spline", None, False), ("wendland_c2", None, False), ("cubic_spline", "molteni", False),
-    ("cubic_spline", "fourtakas", False), ("wendland_c2", "fourtakas", True), ("cubic_spline", None, True)]
+SCHEMES = [  # (kernel, delta-SPH variant, tensile, XSPH eps): every option of the pair loops
+    ("cubic_spline", None, False, 0.5), ("wendland_c2", None, False, 0.5), ("cubic_spline", "molteni", False, 0.5),
+    ("cubic_spline", "fourtakas", False, 0.5), ("wendland_c2", "fourtakas", True, 0.5),
+    ("cubic_spline", None, True, 0.5), ("wendland_c2", "fourtakas", False, 0.0)]
 
 
-def _options(kernel, diffusion, tensile):
-    ov = [f"resolution.kernel={kernel}", f"physics.tensile_correction={'true' if tensile else 'false'}"]
+def _options(kernel, diffusion, tensile, xsph=0.5):
+    ov = [f"resolution.kernel={kernel}", f"physics.tensile_correction={'true' if tensile else 'false'}",
+          f"physics.xsph_eps={xsph}"]
     if diffusion:
         ov += ["physics.density_diffusion=0.1", f"physics.diffusion_variant={diffusion}"]
     return ov
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-@pytest.mark.parametrize("kernel,diffusion,tensile", SCHEMES)
-def test_rates_match_direct_evaluation(dim, kernel, diffusion, tensile):
-    s = _flowing(dim, overrides=_options(kernel, diffusion, tensile))
+@pytest.mark.parametrize("kernel,diffusion,tensile,xsph", SCHEMES)
+def test_rates_match_direct_evaluation(dim, kernel, diffusion, tensile, xsph):
+    s = _flowing(dim, overrides=_options(kernel, diffusion, tensile, xsph))
     s._rates()
     acc, drho, xsph = _reference_rates(s)
     nf, na = s.n_fluid, s.n_active

@@ -7,10 +7,10 @@ added to both particles: momentum with Monaghan artificial viscosity (seed eqs. 
 the density rate. The rows run tile by tile (core/neighbours.py), the tiles of one colour in
 parallel and the four colours in turn, so the writes to the neighbour j never race.
 
-The pair loops are compiled per Scheme (`build`): the kernel, the delta-SPH variant and the tensile
-switch are constants of the compiled code. The pair bodies are branch-free: a listed pair beyond the
-kernel's support (inside the skin) gets a zero kernel gradient and a zero weight instead of a test,
-so it adds nothing.
+The pair loops are compiled per Scheme (`build`): the kernel, the delta-SPH variant, the tensile
+switch and XSPH on or off are constants of the compiled code. The pair bodies are branch-free: a
+listed pair beyond the kernel's support (inside the skin) gets a zero kernel gradient and a zero
+weight instead of a test, so it adds nothing.
 """
 import math
 from types import SimpleNamespace
@@ -26,7 +26,7 @@ _CACHE = {}
 
 @njit(cache=True, inline="always")
 def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid,
-         diff, tens, support2):
+         diff, tens, xs, support2):
     """Add every pair of fluid row i to i and to its neighbours: acc and xsph get the sums of eqs. 10 and
     16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle."""
     xi = pos[i, 0]
@@ -60,10 +60,11 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         acc[j, 1] += mi * f * dz
         dr += mj * cv + di  # continuity, eq. 13 (v_ij . grad_i W = v_ji . grad_j W)
         drho[j] += mi * cv + dj
-        sx -= mj * xw * du  # XSPH, eq. 16
-        sz -= mj * xw * dw
-        xsph[j, 0] += mi * xw * du
-        xsph[j, 1] += mi * xw * dw
+        if xs:  # XSPH, eq. 16
+            sx -= mj * xw * du
+            sz -= mj * xw * dw
+            xsph[j, 0] += mi * xw * du
+            xsph[j, 1] += mi * xw * dw
         mu_i = max(mu_i, mu)
         mumax[j] = max(mumax[j], mu)
     for k in range(split[i], ptr[i + 1] - 1):
@@ -82,8 +83,9 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
     acc[i, 0] += ax
     acc[i, 1] += az
     drho[i] += dr
-    xsph[i, 0] += sx
-    xsph[i, 1] += sz
+    if xs:
+        xsph[i, 0] += sx
+        xsph[i, 1] += sz
     mumax[i] = max(mumax[i], mu_i)
 
 
@@ -94,7 +96,7 @@ def build(scheme):
     if scheme in _CACHE:
         return _CACHE[scheme]
     kern = by_name(scheme.kernel)
-    kid, diff, tens = constants(scheme)
+    kid, diff, tens, xs = constants(scheme)
     norm = kern.norm(2)
     support2 = kern.support * kern.support
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
@@ -119,7 +121,7 @@ def build(scheme):
                 for sg in range(bins[colour, t], bins[colour, t + 1]):
                     for i in range(seg_lo[sg], seg_hi[sg]):
                         _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph,
-                                 dtmin, norm, kid, diff, tens, support2)
+                                 dtmin, norm, kid, diff, tens, xs, support2)
         for i in prange(n_fluid):
             hi = h[i]
             acc[i, 1] -= g

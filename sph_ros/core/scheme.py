@@ -16,6 +16,7 @@ class Scheme(NamedTuple):
     kernel: str = "cubic_spline"  # core/kernel.py KERNELS
     diffusion: str = "none"  # delta-SPH: none, molteni (Molteni & Colagrossi 2009), fourtakas (Fourtakas 2019)
     tensile: bool = False  # Monaghan (2000) tensile correction
+    xsph: bool = True  # XSPH (eq. 16); off when its factor is 0, and then not in the pair loop
 
 
 class Params(NamedTuple):

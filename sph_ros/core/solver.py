@@ -33,7 +33,7 @@ class SolverSetup:
     dt: float | None  # fixed step, or None for the variable step
     cfl: float
     density: str = "continuity"  # or "summation" (eq. 12)
-    scheme: Scheme = Scheme()  # kernel, delta-SPH variant, tensile correction: compiled per value
+    scheme: Scheme = Scheme()  # kernel, delta-SPH variant, tensile correction, XSPH: compiled per value
     delta: float = 0.0  # delta-SPH coefficient (scheme.diffusion != "none")
     integrator: str = "predictor_corrector"  # core/stepping.py
     boundary: str = "dbc"  # dynamic boundary particles (seed), or "mdbc" (core/mdbc.py)

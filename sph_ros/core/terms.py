@@ -1,8 +1,8 @@
 """Pair terms shared by the 2D and 3D loops, as scalar functions inlined into them. The kernel id, the
-delta-SPH variant and the tensile switch are arguments here; the pair loops (core/pairs2d.py) pass
-them as constants of their compiled code (one compilation per Scheme), so the tests on them fold
-away and an option that is off leaves no code in the pair loop. Numeric parameters come from the
-named record Params (core/scheme.py) at run time."""
+delta-SPH variant, the tensile switch and XSPH on or off are arguments here; the pair loops
+(core/pairs2d.py) pass them as constants of their compiled code (one compilation per Scheme), so the
+tests on them fold away and an option that is off leaves no code in the pair loop. Numeric parameters
+come from the named record Params (core/scheme.py) at run time."""
 import math
 
 from numba import njit
@@ -42,8 +42,8 @@ NO_DIFFUSION, MOLTENI, FOURTAKAS = 0, 1, 2  # delta-SPH variants (core/scheme.py
 
 
 def constants(scheme):
-    """(kernel id, diffusion id, tensile): the compile-time constants of one Scheme's pair loops."""
-    return by_name(scheme.kernel).kid, DIFFUSION.index(scheme.diffusion), bool(scheme.tensile)
+    """(kernel id, diffusion id, tensile, xsph): the compile-time constants of one Scheme's pair loops."""
+    return by_name(scheme.kernel).kid, DIFFUSION.index(scheme.diffusion), bool(scheme.tensile), bool(scheme.xsph)
 
 
 @njit(cache=True)  # not inlined: an option, off by default, kept out of the hot loop's code size

@@ -59,7 +59,8 @@ def scheme_of(scene):
     """The compile-time options of the scene's pair loops (core/scheme.py)."""
     p = scene.physics
     diffusion = p.diffusion_variant if p.density_diffusion > 0.0 else "none"
-    return Scheme(kernel=scene.resolution.kernel, diffusion=diffusion, tensile=p.tensile_correction)
+    return Scheme(kernel=scene.resolution.kernel, diffusion=diffusion, tensile=p.tensile_correction,
+                  xsph=p.xsph_eps > 0.0)
 
 
 def support(scene):
