@@ -4,7 +4,7 @@ import math
 from numba import njit
 
 from ..core.digest import SOURCES_DIGEST
-from ..core.kernel import shape_of
+from ..core.kernel import dshape_of, shape_of
 
 _CACHE = {}
 
@@ -64,3 +64,66 @@ def point_sums_of(kernel):
 
     _CACHE[kernel.name] = point_sums
     return point_sums
+
+
+_PAIR_CACHE = {}
+
+
+def pair_loads_of(kernel):
+    """pair_loads compiled for one kernel (core/kernel.py), cached like point_sums_of."""
+    if kernel.name in _PAIR_CACHE:
+        return _PAIR_CACHE[kernel.name]
+    kid = kernel.kid
+    norms = kernel.norms
+    support2 = kernel.support * kernel.support
+    digest = SOURCES_DIGEST
+
+    @njit(cache=True)
+    def pair_loads(rows, pos, vel, rho, press, mass, h, alpha, csound, start, origin, inv_cell, shape, strides,
+                   offsets, out):
+        """The force the fluid exerts on each boundary particle b in rows through the dynamic boundary's
+        pair terms of the momentum equation (seed eqs. 10-11), out[k] = sum_j m_j m_b (P_j/rho_j^2 +
+        P_b/rho_b^2 + Pi_jb) grad_j W_jb, over the fluid j within the support of h_jb = (h_j + h_b)/2: minus
+        the rate of the water's momentum that b causes, i.e. the load the simulated water actually feels
+        from the body (boundary particles carry no momentum of their own)."""
+        if digest == 0:  # never (see point_sums)
+            return
+        dim = pos.shape[1]
+        for k in range(rows.shape[0]):
+            b = rows[k]
+            for d in range(dim):
+                out[k, d] = 0.0
+            c0 = 0
+            inside = True
+            for d in range(dim):
+                ic = int((pos[b, d] - origin[d]) * inv_cell)
+                if ic < 1 or ic > shape[d] - 2:
+                    inside = False
+                c0 += ic * strides[d]
+            if not inside:
+                continue
+            pb = press[b] / (rho[b] * rho[b])
+            for o in offsets:
+                cc = c0 + o
+                for j in range(start[cc], start[cc + 1]):
+                    hij = 0.5 * (h[j] + h[b])
+                    r2 = 0.0
+                    vr = 0.0
+                    for d in range(dim):
+                        e = pos[j, d] - pos[b, d]
+                        r2 += e * e
+                        vr += e * (vel[j, d] - vel[b, d])
+                    if r2 >= support2 * hij * hij or r2 < 1e-24:
+                        continue
+                    r = math.sqrt(r2)
+                    fac = norms[dim - 1] / hij ** (dim + 1) * dshape_of(kid, r / hij) / r
+                    visc = 0.0
+                    if vr < 0.0:  # Monaghan viscosity, approaching pairs only (core/terms.py viscosity)
+                        mu = hij * vr / (r2 + 0.01 * hij * hij)
+                        visc = -alpha * 0.5 * (csound[j] + csound[b]) * mu / (0.5 * (rho[j] + rho[b]))
+                    w = mass[j] * mass[b] * (press[j] / (rho[j] * rho[j]) + pb + visc) * fac
+                    for d in range(dim):
+                        out[k, d] += w * (pos[j, d] - pos[b, d])
+
+    _PAIR_CACHE[kernel.name] = pair_loads
+    return pair_loads

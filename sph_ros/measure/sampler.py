@@ -9,7 +9,7 @@ import numpy as np
 
 from ..core.particles import PISTON, STRUCTURE
 from ..scene.derived import spacing, tank_box
-from .kernel_sums import point_sums_of
+from .kernel_sums import pair_loads_of, point_sums_of
 
 
 WET_FACE = 0.1  # sum (m/rho) W of the water in front of a face particle: 0.24 on a wetted wall
@@ -129,6 +129,20 @@ class Measurements:
         out = self._sums(points, normals)
         return out[:, 2] / np.maximum(out[:, 1], WET_FACE)
 
+    def pair_loads(self, rows):
+        """Force on each boundary particle of rows (indices among the active particles) through the dynamic
+        boundary's pair terms: the momentum the water exchanges with it in the solver (kernel_sums.pair_loads)."""
+        s = self.solver
+        g, nl, p, su = s.grid, s.nl, s.p, s.setup
+        na = s.n_active
+        rho = p.rho[:na]
+        csound = su.c0 * (rho / su.rho0) ** (0.5 * (su.gamma - 1.0))
+        out = np.zeros((len(rows), self.dim))
+        pair_loads_of(s.kernel)(np.ascontiguousarray(rows, dtype=np.int64), p.pos, p.vel, p.rho, s.pressures(),
+                                p.mass, p.h, su.alpha, csound, nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides,
+                                g.offsets, out)
+        return out
+
     def _particle_loads(self, kind, body, fluid_side=False):
         """Positions r_b (in 3D) and forces F_b = -P_b A_b n_b of a body's wetted-row boundary particles
         (A_b their tributary area; N, per metre of width in 2D). P_b: under mDBC the corrected boundary
@@ -145,6 +159,23 @@ class Measurements:
         else:
             press = self.face_pressures(pos, nrm)
         fb = -(press * p.area[:na][sel])[:, None] * nrm
+        return self._in3d(pos, fb)
+
+    def _pair_particle_loads(self, kind, body):
+        """Positions r_b (in 3D) and forces F_b of every particle of a body (all layers), F_b the pair force
+        of the momentum equation (pair_loads): what the simulated water feels, whatever share of it the
+        boundary particles' own pressure (eq. 14 of their density) carries. Under DBC this is the load
+        that conserves momentum; the face-pressure estimate (_particle_loads) reads only the water's
+        pressure, which next to a DBC face can be a fraction of it (the Yeh & Petroff column under the
+        modern profile at dx = 3 cm: 6 N against 17 N over the plateau). Not in equilibrium at t = 0 (the
+        boundary densities have not yet taken up the load)."""
+        s = self.solver
+        na = s.n_active
+        p = s.p
+        rows = np.flatnonzero((p.kind[:na] == kind) & (p.body[:na] == body))
+        return self._in3d(p.pos[rows], self.pair_loads(rows))
+
+    def _in3d(self, pos, fb):
         if self.dim == 2:
             return (np.stack([pos[:, 0], np.zeros(len(pos)), pos[:, 1]], axis=1),
                     np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1))
@@ -185,6 +216,9 @@ class Measurements:
             if s.ghost is not None:  # the second estimate: the one-sided fluid average
                 rec.setdefault("structures_fluid_side", {})[st.name] = resultant(
                     *self._particle_loads(STRUCTURE, k, fluid_side=True), self.references[k])
+            else:  # DBC: the momentum the water exchanges with the body's particles (_pair_particle_loads)
+                rec.setdefault("structures_pair", {})[st.name] = resultant(
+                    *self._pair_particle_loads(STRUCTURE, k), self.references[k])
             edges = self.profile_edges[k]
             rec["structure_profiles"][st.name] = (self.profile_z[k], force_profile(r, fb, edges))
         for k, wm in enumerate(self.wavemakers):
