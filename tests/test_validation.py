@@ -105,8 +105,10 @@ def test_green_water_front_over_the_deck(report, profile):
 
 @pytest.mark.parametrize("profile", [
     "seed", pytest.param("modern", marks=pytest.mark.xfail(strict=True, reason=(
-        "known today: under the modern profile the plateau force reads 6.5 N against 17.9 N at dx = 3 cm "
-        "(64 % low; the seed's scheme reads 25 % high); the peak is within 9 %")))])
+        "known today: under the modern profile the face-pressure plateau reads 6.5 N against 17.9 N at dx = 3 cm "
+        "(64 % low; the seed's scheme reads 25 % high): next to a dynamic boundary the water stands back from the "
+        "face and the boundary particles' own pressure carries most of the load, which the face estimate does not "
+        "read; the momentum-exchange estimate reads 17 N under both profiles (test below)")))])
 def test_yeh_petroff_force_and_velocity(report, profile):
     # The digitized force scatters by +-2 N about its 18 N plateau (11 %) and the velocity by
     # +-0.1 m/s (7 %); the SPH force rings at the acoustic period of c0 = 10 sqrt(g H). At dx = 3 cm
@@ -117,6 +119,15 @@ def test_yeh_petroff_force_and_velocity(report, profile):
     assert r["errors"]["peak_force"] < 0.4
     assert r["errors"]["plateau_force"] < 0.4
     assert r["errors"]["velocity_rms"] < 0.3
+
+
+@BOTH
+def test_yeh_petroff_momentum_exchange_plateau(report, profile):
+    # The load the simulated water feels (the momentum it exchanges with the column's particles through
+    # the pair terms) against the same digitized plateau, with the same 40 % allowance at dx = 3 cm as above.
+    _, doc = report
+    r = finest(doc, "yeh_petroff_dry_3d", profile)
+    assert r["errors"]["plateau_force_momentum"] < 0.4
 
 
 @BOTH

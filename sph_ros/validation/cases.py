@@ -308,34 +308,54 @@ U_WINDOW = 0.62  # the first block of the digitized velocity (data resume only a
 SMOOTH = 0.05  # s: moving average of the simulated force (it rings at the acoustic period) before it is read
 
 
+def _aligned_force(t, fx, tf, fr):
+    """The simulated F_x smoothed over SMOOTH and shifted onto the reference's clock where both first reach
+    FORCE_RISE of the reference peak: (shifted t, smoothed F_x, shift, the window of the peak, peak, plateau)."""
+    fs = mt.running_mean(t, fx, SMOOTH)
+    peak_ref = float(fr.max())
+    rise_ref = mt.first_crossing(tf, fr, FORCE_RISE * peak_ref)
+    shift = rise_ref - mt.first_crossing(t, fs, FORCE_RISE * peak_ref)
+    ta = t + shift
+    near = (ta >= rise_ref) & (ta <= rise_ref + 0.3)
+    peak = float(np.max(fs[near])) if near.any() else float("nan")
+    plateau = mt.window_mean(ta, fs, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
+    return ta, fs, shift, near, peak, plateau
+
+
 def _yeh_petroff(scene, records, tracks):
     (tf, fr), (tu, ur) = ref.yeh_petroff()
     t, fx = mt.series(records, "structures", "column", 0, 0)
     _, u = mt.series(records, "probes", "ldv", 0)
-    fs = mt.running_mean(t, fx, SMOOTH)
     peak_ref = float(fr.max())
     rise_ref = mt.first_crossing(tf, fr, FORCE_RISE * peak_ref)
-    rise = mt.first_crossing(t, fs, FORCE_RISE * peak_ref)
-    shift = rise_ref - rise
-    ta = t + shift
-    near = (ta >= rise_ref) & (ta <= rise_ref + 0.3)
-    peak = float(np.max(fs[near])) if near.any() else float("nan")
-    z, profile, at_peak = _peak_profile(records, t, fs, near)
     plateau_ref = mt.window_mean(tf, fr, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
-    plateau = mt.window_mean(ta, fs, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
+    ta, fs, shift, near, peak, plateau = _aligned_force(t, fx, tf, fr)
+    z, profile, at_peak = _peak_profile(records, t, fs, near)
+    # the second estimate under dynamic boundaries: the momentum the water exchanges with the column
+    if records and "structures_pair" in records[0]:
+        _, fxm = mt.series(records, "structures_pair", "column", 0, 0)
+        tm, fm, _, _, peak_m, plateau_m = _aligned_force(t, fxm, tf, fr)
+    else:
+        tm, fm, peak_m, plateau_m = t, None, float("nan"), float("nan")
     arrive = mt.first_crossing(t, u, U_ARRIVAL)
     ushift = float(tu[0]) - arrive
     sel = tu <= U_WINDOW
     uu = np.interp(tu[sel], t + ushift, np.nan_to_num(u))
     errors = {"peak_force": abs(peak / peak_ref - 1.0), "plateau_force": abs(plateau / plateau_ref - 1.0),
-              "velocity_rms": mt.rms(uu - ur[sel]) / float(np.mean(ur[sel]))}
+              "velocity_rms": mt.rms(uu - ur[sel]) / float(np.mean(ur[sel])),
+              "peak_force_momentum": abs(peak_m / peak_ref - 1.0),
+              "plateau_force_momentum": abs(plateau_m / plateau_ref - 1.0)}
+    lines = [("SPH F_x, face pressures (0.05 s mean)", ta.tolist(), fs.tolist())]
+    if fm is not None:
+        lines.append(("SPH F_x, momentum exchange (0.05 s mean)", tm.tolist(), fm.tolist()))
+    lines.append(("SPH 10 u", (t + ushift).tolist(), (10 * np.nan_to_num(u)).tolist()))
     return {"errors": errors,
             "values": {"peak_force_N": peak, "peak_force_ref_N": peak_ref, "plateau_force_N": plateau,
                        "plateau_force_ref_N": plateau_ref, "force_shift_s": shift, "velocity_shift_s": ushift,
-                       "force_rise_sim_s": rise, **at_peak},
+                       "peak_force_momentum_N": peak_m, "plateau_force_momentum_N": plateau_m,
+                       "force_rise_sim_s": rise_ref - shift, **at_peak},
             "curves": {"xlabel": "t [s], reference time origin (aligned)", "ylabel": "F_x [N]  |  10 u [m/s]",
-                       "lines": [("SPH F_x (0.05 s mean)", ta.tolist(), fs.tolist()),
-                                 ("SPH 10 u", (t + ushift).tolist(), (10 * np.nan_to_num(u)).tolist())],
+                       "lines": lines,
                        "refs": [("Yeh & Petroff F_x", tf.tolist(), fr.tolist()),
                                 ("Yeh & Petroff 10 u", tu.tolist(), (10 * ur).tolist())],
                        "more": {"force_profile": {
@@ -429,7 +449,12 @@ CASES = [
                         "reaches 3.3 N (10 % of the reference peak)",
           "plateau_force": "|mean F_x / mean F_ref - 1| over 0.15-0.45 s after that rise",
           "velocity_rms": "RMS of u_SPH - u_exp over the first 0.62 s of data / their mean, aligned where u "
-                          "first reaches 0.5 m/s"},
+                          "first reaches 0.5 m/s",
+          "peak_force_momentum": "as peak_force, with F_x the momentum the water exchanges with the column's "
+                                 "particles through the pair terms (dynamic boundary only; the face-pressure "
+                                 "estimate reads the water's pressure alone, which next to a dynamic boundary "
+                                 "carries a profile-dependent share of the load)",
+          "plateau_force_momentum": "as plateau_force, with the momentum-exchange F_x"},
          quick=[0.05, 0.04, 0.03], full=[0.04, 0.03, 0.0225], t_end_quick=0.9, t_end_full=1.0,
          seed="force and velocity curves in close agreement with the experiment (figures only)",
          extra_overrides=lambda dx: [f"structures[0].dx={dx / 2:.6g}"], evaluate=_yeh_petroff),
