@@ -200,10 +200,11 @@ GUARD_SLOTS = 6  # per row block of guard's scratch: code, index, removed, cross
 
 @njit(parallel=True, cache=True)
 def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s_normal, s_offset, s_body, s_ptr,
-          disp, crossed, by_solid, scratch):
+          disp, keys, near, crossed, by_solid, scratch):
     """Check every active particle. Fluid particles outside [lo, hi] are marked removed (kind -1); a fluid
     particle inside a solid region (core/penetration.py) is marked in crossed[pid] and counted in by_solid,
-    once per particle. Runs in parallel over row blocks; scratch is (CHUNKS, GUARD_SLOTS + solids) int64.
+    once per particle; only particles whose cell (keys, from the last sort) is near a solid (near) are
+    tested. Runs in parallel over row blocks; scratch is (CHUNKS, GUARD_SLOTS + solids) int64.
 
     Returns (code, particle index, number removed, particles newly found past a boundary face, index and
     solid of the last of them): code NON_FINITE for a non-finite position, velocity or density,
@@ -240,7 +241,7 @@ def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s
                 kind[i] = -1
                 out[2] += 1
                 continue
-            if crossed[pid[i]]:
+            if crossed[pid[i]] or near[keys[i]] == 0:
                 continue
             for s in range(n_solids):
                 inside = True

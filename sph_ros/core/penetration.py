@@ -4,11 +4,14 @@ Each solid (a tank wall, a slope, a structure, a piston) is a convex set of half
 is inside it, deeper than the solid's tolerance, when c_k - n_k . x > 0 for every plane k of that
 solid (n_k: unit normal pointing out of the solid). A piston's planes move with its displacement X
 along x: c_k + n_k,x X. Testing a particle costs a few multiply-adds per solid, and the first plane
-it lies outside of ends the test, so the guard runs every step at negligible cost.
+it lies outside of ends the test. Only particles in cells near some solid are tested (`near_cells`,
+refreshed with the neighbour list): on the default scene the test of every particle against every
+solid was a tenth of a step.
 """
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 
 class SolidRegions(NamedTuple):
@@ -34,3 +37,33 @@ class SolidRegions(NamedTuple):
                             np.array([p[1] for p in planes], dtype=np.float64),
                             np.array([p[2] for p in planes], dtype=np.int64), ptr,
                             tuple(name for name, _ in solids), stop_after)
+
+
+@njit(cache=True)
+def near_cells(normal, offset, body, ptr, disp, origin, cell, strides, margin, near):
+    """near[c] = 1 for every grid cell whose box may come within margin of a solid, else 0. A box is far
+    from a solid when one of its planes has the whole box at least margin outside it: c_k + margin -
+    min over the box of n_k . x <= 0 (a test that may keep a far cell, never drops a near one)."""
+    dim = origin.shape[0]
+    lo = np.empty(dim)  # the cell's lower corner
+    near[:] = 0
+    for c in range(near.shape[0]):
+        rest = c
+        for d in range(dim):
+            ic = rest // strides[d]
+            rest -= ic * strides[d]
+            lo[d] = origin[d] + ic * cell
+        for s in range(ptr.shape[0] - 1):
+            inside = True
+            for k in range(ptr[s], ptr[s + 1]):
+                e = offset[k] + margin
+                if body[k] >= 0:
+                    e += normal[k, 0] * disp[body[k]]
+                for d in range(dim):
+                    e -= normal[k, d] * (lo[d] + (cell if normal[k, d] < 0.0 else 0.0))  # the box's min of n . x
+                if e <= 0.0:
+                    inside = False
+                    break
+            if inside:
+                near[c] = 1
+                break

@@ -10,7 +10,7 @@ from . import integrator as itg
 from . import mdbc
 from .kernel import by_name
 from .neighbours import Grid, NeighbourList
-from .penetration import SolidRegions
+from .penetration import SolidRegions, near_cells
 from .particles import FLUID, PISTON, ParticleSet
 from .scheme import Params, Scheme
 from .stepping import INTEGRATORS
@@ -137,6 +137,7 @@ class Solver:
         self.guard_scratch = np.zeros((itg.CHUNKS, itg.GUARD_SLOTS + len(self.penetrations_by)), np.int64)
         self.integrator = INTEGRATORS[self.setup.integrator](self)
         self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
+        self.near = np.zeros(self.grid.ncells, np.uint8)  # per cell: may hold a particle inside a solid
         self._rebuild()
         itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
                      self.prho2, self.csound)
@@ -152,6 +153,11 @@ class Solver:
         self.n_fluid, nb = self.nl.sort(self.p, rows)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
+        sol, g = self._solids(), self.grid
+        # a particle stays within half the skin of its cell until the next build, and so does a piston:
+        # a margin of one cell (> the skin) keeps every particle that can reach a solid
+        near_cells(sol.normal, sol.offset, sol.body, sol.ptr, self.disp, g.origin, g.cell, g.strides, g.cell,
+                   self.near)
         self.moved = 0.0
 
     def _keep_list_valid(self):
@@ -246,13 +252,17 @@ class Solver:
         rho[flag & wet] = self.num[sel][flag & wet] / self.den[sel][flag & wet]
         rho[flag & ~wet] = self.setup.rho0
 
+    def _solids(self):
+        s = self.setup
+        return s.solids if s.solids is not None else SolidRegions.none(self.dim)
+
     def _guard(self):
         s, p = self.setup, self.p
-        sol = s.solids if s.solids is not None else SolidRegions.none(self.dim)
+        sol = self._solids()
         code, i, removed, crossings, ci, cs = itg.guard(
             self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.kind, p.pid, s.domain_lo, s.domain_hi,
             s.rho_band[0] * s.rho0, s.rho_band[1] * s.rho0, sol.normal, sol.offset, sol.body, sol.ptr, self.disp,
-            self.crossed, self.penetrations_by, self.guard_scratch)
+            self.nl.keys, self.near, self.crossed, self.penetrations_by, self.guard_scratch)
         self.removed += removed
         if crossings:
             if not self.penetrations:

@@ -1,0 +1,49 @@
+"""The guard's cell filter (core/penetration.py near_cells): a fluid particle is tested against the solids
+only if its cell, from the last sort, is near one. The filter must never drop a particle that is inside
+a solid, even after it and a piston have moved up to half the neighbour skin since that sort."""
+import numpy as np
+
+from sph_ros.core.neighbours import Grid
+from sph_ros.core.penetration import near_cells
+from sph_ros.paths import config_dir
+from sph_ros.scene import load_scene
+from sph_ros.scene.geometry import build_setup
+
+
+def _inside(sol, disp, x):
+    """Whether each point of x is inside some solid: c_k + n_k,x X - n_k . x > 0 on all its planes."""
+    e = sol.offset[None, :] - x @ sol.normal.T
+    moving = sol.body >= 0
+    e[:, moving] += sol.normal[moving, 0] * disp[sol.body[moving]]
+    out = np.zeros(len(x), bool)
+    for s in range(len(sol.ptr) - 1):
+        out |= (e[:, sol.ptr[s]:sol.ptr[s + 1]] > 0.0).all(axis=1)
+    return out
+
+
+def _cells(grid, x):
+    ic = np.clip(((x - grid.origin) / grid.cell).astype(np.int64), 1, grid.shape - 2)
+    return ic @ grid.strides
+
+
+def test_no_particle_inside_a_solid_is_filtered_out():
+    scene = load_scene(config_dir() / "wave_flume_deck_2d.yaml")  # walls, a slope, a deck and a piston
+    setup = build_setup(scene)
+    sol = setup.solids
+    cell = 0.1
+    skin = 0.01
+    grid = Grid(setup.domain_lo, setup.domain_hi, cell)
+    rng = np.random.default_rng(3)
+    disp = np.array([0.05])
+    near = np.zeros(grid.ncells, np.uint8)
+    near_cells(sol.normal, sol.offset, sol.body, sol.ptr, disp, grid.origin, grid.cell, grid.strides, grid.cell,
+               near)
+    x = rng.uniform(setup.domain_lo, setup.domain_hi, size=(200_000, 2))
+    step = rng.normal(size=x.shape)
+    step *= (0.5 * skin * rng.uniform(size=len(x)) / np.linalg.norm(step, axis=1))[:, None]
+    later = x + step  # where each point may be by the next sort
+    moved = disp + rng.uniform(-0.5 * skin, 0.5 * skin)  # and the piston
+    inside = _inside(sol, moved, later)
+    assert inside.sum() > 1000  # the sample reaches into every kind of solid
+    assert near[_cells(grid, x[inside])].all()
+    assert near.mean() < 0.9  # and the filter leaves cells out
