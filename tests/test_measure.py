@@ -47,6 +47,47 @@ def test_gauge_finds_the_still_surface_to_h_over_50(dx):
         assert abs(eta) < h / 50, (name, eta)
 
 
+def bisected_surface(m, x, y=0.0):
+    """The surface over one column as the seed states eq. 23's search: a scan at h/2 from the top, then
+    bisection of the wet-to-dry step to h/100 (the reference the batched search is held to)."""
+    press = m.solver.pressures()
+    point = (lambda z: [x, z]) if m.dim == 2 else (lambda z: [x, y, z])
+    wet = lambda z: m._sums(np.array([point(z)]), press)[0, 0] >= 0.5 * RHO
+    zs = m.scan_z
+    k = next((i for i, z in enumerate(zs) if wet(z)), None)
+    if k is None or k == 0:
+        return m.floor if k is None else zs[0]
+    lo, hi = zs[k], zs[k - 1]
+    while hi - lo > m.h / 100:
+        lo, hi = ((0.5 * (lo + hi), hi) if wet(0.5 * (lo + hi)) else (lo, 0.5 * (lo + hi)))
+    return 0.5 * (lo + hi)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_batched_gauges_agree_with_bisection_and_the_still_level(dim):
+    # All gauges of a sample are found together (one scan, one fine grid of spacing h/128); each must be
+    # within h/100 (the resolution eq. 23's search is asked for) of the one-gauge bisection, within h/50
+    # of the still level H where the kernel mass sum of a half-space of water is rho0/2 (as above), and
+    # at the floor over the dry wall.
+    dx = 0.025
+    if dim == 2:
+        columns = [(0.13, 0.0), (0.5, 0.0), (0.77, 0.0), (1.05, 0.0)]  # the last: over the wall, dry
+        sc, s, m = still_tank(dx, structures=[WALL], gauges=[{"name": f"g{k}", "x": x} for k, (x, _) in
+                                                              enumerate(columns)])
+    else:
+        columns = [(0.13, 0.1), (0.3, 0.15), (0.45, 0.2)]
+        sc, s, m = still_tank(dx, gauges=[{"name": f"g{k}", "x": x, "y": y} for k, (x, y) in enumerate(columns)],
+                              dim=3)
+    h = 1.3 * dx
+    z = m.surfaces(m.gauge_columns)
+    for k, (x, y) in enumerate(columns):
+        assert abs(z[k] - bisected_surface(m, x, y)) <= h / 100, (k, z[k])
+        if x < 1.0:
+            assert abs(z[k] - H) < h / 50, (k, z[k])
+        else:
+            assert z[k] == m.floor
+
+
 def test_gauge_is_at_the_floor_where_dry():
     sc, s, m = still_tank(0.025, structures=[WALL])
     assert m.surface(1.05) == m.floor  # over the wall, with no water above it

@@ -13,6 +13,7 @@ from .kernel_sums import point_sums_of
 
 
 WET_FACE = 0.1  # sum (m/rho) W of the water in front of a face particle: 0.24 on a wetted wall
+FINE = 64  # steps of the gauges' fine grid in one scan step of h/2: spacing h/128 <= h/100
 
 def to3(v, dim):
     """Embed an x-z vector (2D) in x, y, z."""
@@ -60,56 +61,71 @@ class Measurements:
         self.floor, self.top = lo[-1], hi[-1]
         self.still = {g.name: still_level(scene, g) for g in self.gauges}
         self.gauge_points = [(g.name, g.x, g.y) for g in self.gauges]
+        self.gauge_columns = np.array([[x, y][:self.dim - 1] for _, x, y in self.gauge_points], float).reshape(
+            -1, self.dim - 1)
+        self.still_levels = np.array([self.still[g.name] for g in self.gauges], float)
+        self.scan_z = np.arange(self.top + solver.kernel.support * h, self.floor, -0.5 * h)  # the gauges' scan
+        self.fine_steps = np.arange(FINE + 1) / FINE
         self.probe_points = np.array([p.point for p in self.probes], float).reshape(-1, self.dim)
         self.pressure_points = np.array([p.point for p in self.pressure_probes], float).reshape(-1, self.dim)
+        self.probe_all = np.concatenate([self.probe_points, self.pressure_points])  # one kernel-sum call
+        self._no_normals = np.zeros((0, self.dim))
+        self._point_sums = point_sums_of(solver.kernel)
         self.references = [to3(st.reference_point or st.centre(), self.dim) for st in self.structures]
         self.profile_edges = [self.profile_bins(k) for k in range(len(self.structures))]
         self.profile_z = [0.5 * (e[1:] + e[:-1]) for e in self.profile_edges]  # bin centres
 
-    def _sums(self, points, normals=None):
+    def _sums(self, points, press, normals=None):
+        """Kernel sums of the fluid at points (kernel_sums.point_sums: eqs. 23-26), with press the
+        pressure of every active particle; one-sided where normals has a row per point."""
         s = self.solver
         g, nl, p = s.grid, s.nl, s.p
-        out = np.zeros((len(points), 3 + self.dim))
-        press = s.pressures()
-        normals = np.zeros((0, self.dim)) if normals is None else np.ascontiguousarray(normals, dtype=np.float64)
-        point_sums_of(s.kernel)(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press,
-                                p.mass, p.h, nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
+        out = np.empty((len(points), 3 + self.dim))
+        normals = self._no_normals if normals is None else np.ascontiguousarray(normals, dtype=np.float64)
+        self._point_sums(np.ascontiguousarray(points, dtype=np.float64), normals, p.pos, p.vel, p.rho, press,
+                         p.mass, p.h, nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
         return out
 
     def surface(self, x, y=0.0):
-        """Highest z where the kernel mass sum (eq. 23) reaches rho0/2, located by a scan at h/2 from the
-        top and bisection to h/100; the floor when the gauge is dry."""
+        """The free surface over one gauge at (x, y) (see surfaces)."""
+        return float(self.surfaces(np.array([[x, y][:self.dim - 1]], float))[0])
+
+    def surfaces(self, columns, press=None):
+        """Highest z where the kernel mass sum (eq. 23) reaches rho0/2 over each (x[, y]) of columns: a scan
+        at h/2 from the top, then a grid of spacing h/(2 FINE) inside the scan's step from wet to dry, its
+        highest wet point and the next one above averaged; the floor where a gauge is dry. Two kernel-sum
+        calls for all gauges together; press: the pressures of the sample (any array of the particles'
+        length: only the mass sum is read)."""
+        press = self.solver.pressures() if press is None else press
         rho_half = 0.5 * self.scene.physics.rho0
-        zs = np.arange(self.top + self.solver.kernel.support * self.h, self.floor, -0.5 * self.h)
-        col = self._column(x, y, zs)
-        wet = np.nonzero(self._sums(col)[:, 0] >= rho_half)[0]
-        if not len(wet):
-            return self.floor
-        k = wet[0]
-        if k == 0:
-            return zs[0]
-        lo, hi = zs[k], zs[k - 1]  # wet below, dry above
-        while hi - lo > self.h / 100:
-            mid = 0.5 * (lo + hi)
-            if self._sums(self._column(x, y, [mid]))[0, 0] >= rho_half:
-                lo = mid
-            else:
-                hi = mid
-        return 0.5 * (lo + hi)
+        zs = self.scan_z
+        wet = (self._sums(_columns(columns, zs), press)[:, 0] >= rho_half).reshape(len(columns), len(zs))
+        first = np.argmax(wet, axis=1)  # the first wet point from the top
+        out = np.where(wet.any(axis=1), zs[first], self.floor)
+        cut = np.nonzero(wet.any(axis=1) & (first > 0))[0]
+        if len(cut):
+            out[cut] = self._refine(columns[cut], zs[first[cut]], zs[first[cut] - 1], press)
+        return out
 
-    def _column(self, x, y, zs):
-        zs = np.asarray(zs, float)
-        if self.dim == 2:
-            return np.stack([np.full(len(zs), x), zs], axis=1)
-        return np.stack([np.full(len(zs), x), np.full(len(zs), y), zs], axis=1)
+    def _refine(self, columns, lo, hi, press):
+        """The surface in [lo, hi] (wet at lo, dry at hi) over each column: the mid-point of the highest
+        step of a grid of FINE steps whose lower end is wet (FINE = 64: the interval bisection to h/100
+        ends on, which it equals wherever the mass sum crosses rho0/2 once in the interval)."""
+        z = lo[:, None] + (hi - lo)[:, None] * self.fine_steps[None, 1:-1]  # the interior points
+        inner = self._sums(_columns(columns, z), press)[:, 0].reshape(z.shape) >= 0.5 * self.scene.physics.rho0
+        z = np.concatenate([lo[:, None], z, hi[:, None]], axis=1)
+        wet = np.concatenate([np.ones((len(lo), 1), bool), inner, np.zeros((len(lo), 1), bool)], axis=1)
+        k = FINE - np.argmax(wet[:, ::-1], axis=1)  # the highest wet point
+        rows = np.arange(len(lo))
+        return 0.5 * (z[rows, k] + z[rows, k + 1])
 
-    def probe_values(self, points):
+    def probe_values(self, points, press=None):
         """Shepard-normalised velocity and pressure at points: sum (m/rho) f W / sum (m/rho) W (eq. 26);
         the normalisation reproduces a uniform field exactly even where the kernel is truncated.
-        NaN where no fluid is within reach."""
+        NaN where no fluid is within reach. press: the particles' pressures (default: the solver's now)."""
         if not len(points):
             return np.zeros((0, self.dim)), np.zeros(0)
-        out = self._sums(points)
+        out = self._sums(points, self.solver.pressures() if press is None else press)
         den = out[:, 1]
         with np.errstate(invalid="ignore", divide="ignore"):
             wet = den > 1e-6  # sum (m/rho) W is dimensionless, about 1 inside the water
@@ -117,7 +133,7 @@ class Measurements:
             p = np.where(wet, out[:, 2] / den, np.nan)
         return vel, p
 
-    def face_pressures(self, points, normals):
+    def face_pressures(self, points, normals, press=None):
         """Pressure the water exerts at boundary particles on a face: sum (m/rho) P W / max(sum (m/rho) W,
         WET_FACE) over the water in front of each particle, (x_j - x_b) . n_b > 0. Where the water fills
         the kernel's front half this is the Shepard average (eq. 26); where only a film or a splash
@@ -125,35 +141,37 @@ class Measurements:
         pressure stands for a wetted face), and a dry face reads 0. Not the boundary particle's own
         density: under dynamic boundaries that is the repulsion's working variable, and on the
         hydrostatic test (dx = 2.5 cm, 0.3 s) it gave 20 % of rho0 g H^2/2 on a wall where this gives
-        88-112 %; one-sided, because the water behind a wall thinner than 2 h must not load it."""
-        out = self._sums(points, normals)
+        88-112 %; one-sided, because the water behind a wall thinner than 2 h must not load it.
+        press: the particles' pressures (default: the solver's now)."""
+        out = self._sums(points, self.solver.pressures() if press is None else press, normals)
         return out[:, 2] / np.maximum(out[:, 1], WET_FACE)
 
-    def _particle_loads(self, kind, body, fluid_side=False):
+    def _particle_loads(self, kind, body, fluid_side=False, press=None, face=None):
         """Positions r_b (in 3D) and forces F_b = -P_b A_b n_b of a body's wetted-row boundary particles
         (A_b their tributary area; N, per metre of width in 2D). P_b: under mDBC the corrected boundary
-        value at the face point x_b + d_b n_b (core/mdbc.py), where the force then acts; else, or with
-        fluid_side=True, the one-sided fluid average of face_pressures at x_b."""
+        value at the face point x_b + d_b n_b (core/mdbc.py; face: the solver's face_pressures() of this
+        sample, default computed), where the force then acts; else, or with fluid_side=True, the
+        one-sided fluid average of face_pressures at x_b (press: the particles' pressures)."""
         s = self.solver
         na = s.n_active
         p = s.p
         sel = (p.kind[:na] == kind) & (p.body[:na] == body) & (p.area[:na] > 0)
         pos, nrm = p.pos[:na][sel], p.normal[:na][sel]
         if s.ghost is not None and not fluid_side:
-            press = s.face_pressures()[sel]
+            pb = (s.face_pressures() if face is None else face)[sel]
             pos = pos + p.depth[:na][sel][:, None] * nrm
         else:
-            press = self.face_pressures(pos, nrm)
-        fb = -(press * p.area[:na][sel])[:, None] * nrm
+            pb = self.face_pressures(pos, nrm, press)
+        fb = -(pb * p.area[:na][sel])[:, None] * nrm
         if self.dim == 2:
             return (np.stack([pos[:, 0], np.zeros(len(pos)), pos[:, 1]], axis=1),
                     np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1))
         return pos, fb
 
-    def body_loads(self, kind, body, ref):
+    def body_loads(self, kind, body, ref, press=None, face=None):
         """Force F = sum F_b over the wetted-row boundary particles of a body and its moment about ref
-        (N and N m; per metre of width in 2D)."""
-        return resultant(*self._particle_loads(kind, body), ref)
+        (N and N m; per metre of width in 2D); press, face as for _particle_loads."""
+        return resultant(*self._particle_loads(kind, body, press=press, face=face), ref)
 
     def profile_bins(self, k):
         """Edges of the height bins of structure k's force profile: its height [min z, max z] cut into
@@ -165,29 +183,45 @@ class Measurements:
         return z0 + (z1 - z0) * np.arange(n + 1) / n
 
     def sample(self):
-        """One record of every measurement the scene declares, at the solver's current time."""
+        """One record of every measurement the scene declares, at the solver's current time. The
+        particles' pressures (and under mDBC the face pressures) are computed once for all of it."""
         s = self.solver
+        press = s.pressures()
+        face = s.face_pressures() if s.ghost is not None and (self.structures or self.wavemakers) else None
         rec = {"t": s.t, "gauges": {}, "probes": {}, "pressure_probes": {}, "structures": {},
                "structure_profiles": {}, "wavemakers": {}}
-        for name, x, y in self.gauge_points:
-            rec["gauges"][name] = (x, y, self.surface(x, y) - self.still[name])
-        if len(self.probes):
-            vel, _ = self.probe_values(self.probe_points)
-            for k, pr in enumerate(self.probes):
-                rec["probes"][pr.name] = to3(vel[k], self.dim)
-        if len(self.pressure_probes):
-            _, press = self.probe_values(self.pressure_points)
-            for k, pr in enumerate(self.pressure_probes):
-                rec["pressure_probes"][pr.name] = float(press[k])
+        if len(self.gauges):
+            eta = self.surfaces(self.gauge_columns, press) - self.still_levels
+            for k, (name, x, y) in enumerate(self.gauge_points):
+                rec["gauges"][name] = (x, y, float(eta[k]))
+        self._sample_probes(rec, press)
         for k, st in enumerate(self.structures):
-            r, fb = self._particle_loads(STRUCTURE, k)
+            r, fb = self._particle_loads(STRUCTURE, k, press=press, face=face)
             rec["structures"][st.name] = resultant(r, fb, self.references[k])
             if s.ghost is not None:  # the second estimate: the one-sided fluid average
                 rec.setdefault("structures_fluid_side", {})[st.name] = resultant(
-                    *self._particle_loads(STRUCTURE, k, fluid_side=True), self.references[k])
+                    *self._particle_loads(STRUCTURE, k, fluid_side=True, press=press), self.references[k])
             edges = self.profile_edges[k]
             rec["structure_profiles"][st.name] = (self.profile_z[k], force_profile(r, fb, edges))
         for k, wm in enumerate(self.wavemakers):
-            force, _ = self.body_loads(PISTON, k, np.zeros(3))
+            force, _ = self.body_loads(PISTON, k, np.zeros(3), press, face)
             rec["wavemakers"][wm.name] = (float(s.disp[k]), float(s.speed[k]), float(force[0]))
         return rec
+
+    def _sample_probes(self, rec, press):
+        """The velocity probes' and the pressure probes' values of a record, from one kernel-sum call."""
+        if not len(self.probe_all):
+            return
+        vel, pb = self.probe_values(self.probe_all, press)
+        for k, pr in enumerate(self.probes):
+            rec["probes"][pr.name] = to3(vel[k], self.dim)
+        for k, pr in enumerate(self.pressure_probes, start=len(self.probes)):
+            rec["pressure_probes"][pr.name] = float(pb[k])
+
+
+def _columns(columns, z):
+    """Points (x[, y], z) of vertical columns: every z of a shared 1-D z, or row k of a 2-D z over column k;
+    column by column."""
+    z = np.broadcast_to(z, (len(columns), np.shape(z)[-1]))
+    xy = np.repeat(columns, z.shape[1], axis=0)
+    return np.concatenate([xy, z.reshape(-1, 1)], axis=1)
