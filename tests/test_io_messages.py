@@ -112,3 +112,65 @@ def test_rclpy_deserializes_our_bytes(tmp_path):
            "PYTHONPATH": str(ROOT)}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and "ok" in out.stdout, out.stderr
+
+
+def _typestore_cdr(type_name, **fields):
+    """The CDR bytes the rosbags typestore gives a message (the reference for the direct packers)."""
+    return bytes(m.STORE.serialize_cdr(m.new(type_name, **fields), type_name))
+
+
+@pytest.mark.parametrize("frame", ["", "a", "ab", "abc", "tank", "sph_world", "deck_12345"])
+@pytest.mark.parametrize("t", [0.0, 1.5, 2.0000000004, 1234.56789, -0.25])
+def test_packed_messages_are_the_typestore_s_bytes(frame, t):
+    # Frame names of every length modulo 8 exercise the padding before the float64 fields.
+    h = m._header(t, frame)
+    xyz = (1.25, -2.0, 1e-300)
+    cases = [
+        (m.clock(t), "clock", {"clock": m.stamp(t)}),
+        (m.point_stamped(t, frame, *xyz), "point_stamped",
+         {"header": h, "point": m._point(xyz)}),
+        (m.vector3_stamped(t, frame, *xyz), "vector3_stamped", {"header": h, "vector": m._vec(xyz)}),
+        (m.wrench_stamped(t, frame, np.array(xyz), [4.0, 5, -6.5]), "wrench_stamped",
+         {"header": h, "wrench": m.new("geometry_msgs/msg/Wrench", force=m._vec(xyz), torque=m._vec((4.0, 5, -6.5)))}),
+        (m.fluid_pressure(t, frame, 101325.5), "fluid_pressure",
+         {"header": h, "fluid_pressure": 101325.5, "variance": 0.0}),
+    ]
+    for packed, key, fields in cases:
+        assert packed == _typestore_cdr(m.TYPES[key], **fields), key
+
+
+@pytest.mark.parametrize("names", [[], ["piston"], ["p", "piston_2", "abc"]])
+def test_packed_joint_state_is_the_typestore_s_bytes(names):
+    n = len(names)
+    x, u, f = np.arange(n) + 0.5, -np.arange(n) * 0.25, np.arange(n) * 1e3
+    ref = _typestore_cdr(m.TYPES["joint_state"], header=m._header(3.25, ""), name=list(names),
+                         position=x.astype(np.float64), velocity=u.astype(np.float64), effort=f.astype(np.float64))
+    assert m.joint_state(3.25, names, x, u, f) == ref
+
+
+@pytest.mark.parametrize("n", [0, 1, 7])
+@pytest.mark.parametrize("frame", ["w", "world", "sph_world"])
+def test_packed_pointcloud2_is_the_typestore_s_bytes(n, frame):
+    f = cloud_fields(n)
+    dtype = np.dtype([(k, m.CLOUD_DTYPES[k]) for k in f])
+    buf = np.empty(n, dtype=dtype)
+    for k, v in f.items():
+        buf[k] = v
+    pf = [m.new("sensor_msgs/msg/PointField", name=k, offset=dtype.fields[k][1],
+                datatype=7 if k != "kind" else 2, count=1) for k in dtype.names]
+    ref = _typestore_cdr(m.TYPES["pointcloud2"], header=m._header(0.75, frame), height=1, width=n, fields=pf,
+                         is_bigendian=False, point_step=dtype.itemsize, row_step=dtype.itemsize * n,
+                         data=buf.view(np.uint8).reshape(-1), is_dense=True)
+    assert m.pointcloud2(0.75, frame, f) == ref
+
+
+@pytest.mark.parametrize("statuses", [[], [("sph_ros: solver", 0, "running", {})],
+                                      [("a", 2, "blew up", {"steps": "12", "dt": "1e-05", "x": ""}),
+                                       ("solver b", 1, "", {"k": "v" * 5})]])
+def test_packed_diagnostic_array_is_the_typestore_s_bytes(statuses):
+    kv = m._T["diagnostic_msgs/msg/KeyValue"]
+    st = [m.new("diagnostic_msgs/msg/DiagnosticStatus", level=level, name=name, message=message,
+                hardware_id="sph_ros", values=[kv(key=k, value=v) for k, v in values.items()])
+          for name, level, message, values in statuses]
+    ref = _typestore_cdr(m.TYPES["diagnostic_array"], header=m._header(7.5, ""), status=st)
+    assert m.diagnostic_array(7.5, statuses) == ref

@@ -1,7 +1,10 @@
-"""ROS 2 Jazzy messages as CDR bytes, built with the rosbags typestore (no rclpy needed)."""
+"""ROS 2 Jazzy messages as CDR bytes (no rclpy needed): those sent at every sample or particle frame
+packed field by field (_Cdr: byte for byte the rosbags typestore's, tests/test_io_messages.py), the
+others built with the rosbags typestore."""
 
 from __future__ import annotations
 
+import struct
 from functools import lru_cache
 from typing import Any, Iterable, Mapping, Sequence
 
@@ -86,10 +89,69 @@ def decode(type_name: str, cdr: bytes) -> Any:
     return STORE.deserialize_cdr(cdr, type_name)
 
 
+def _sec_nsec(t: float) -> tuple[int, int]:
+    """Simulated seconds -> (sec, nanosec) of a builtin_interfaces/Time."""
+    return divmod(int(round(t * 1e9)), 1_000_000_000)
+
+
 def stamp(t: float) -> Any:
     """Simulated seconds -> builtin_interfaces/Time."""
-    sec, nsec = divmod(round(t * 1e9), 1_000_000_000)
+    sec, nsec = _sec_nsec(t)
     return _T["builtin_interfaces/msg/Time"](sec=int(sec), nanosec=int(nsec))
+
+
+_CDR_LE = b"\x00\x01\x00\x00"  # encapsulation header: plain CDR, little endian
+_U32 = struct.Struct("<I")
+_TIME = struct.Struct("<iI")
+
+
+def _cdr_string(text: str) -> bytes:
+    """A CDR string: uint32 length counting the NUL, the UTF-8 bytes, the NUL."""
+    data = text.encode() + b"\0"
+    return _U32.pack(len(data)) + data
+
+
+_cdr_name = lru_cache(maxsize=1024)(_cdr_string)  # frames, joints, fields: the same few every message
+
+
+class _Cdr:
+    """The CDR bytes (little endian) of a message written field by field, each aligned to its size from
+    the start of the body (after the encapsulation header), as the rosbags typestore writes them
+    without building message objects first."""
+
+    def __init__(self) -> None:
+        self.parts = [_CDR_LE]
+        self.size = 0
+
+    def put(self, data: bytes, align: int) -> None:
+        pad = -self.size % align
+        if pad:
+            self.parts.append(bytes(pad))
+        self.parts.append(data)
+        self.size += pad + len(data)
+
+    def header(self, t: float, frame_id: str) -> None:
+        """std_msgs/Header: the stamp of t and frame_id."""
+        self.put(_TIME.pack(*_sec_nsec(t)), 4)
+        self.put(_cdr_name(frame_id), 4)
+
+    def u32(self, *values: int) -> None:
+        self.put(struct.pack(f"<{len(values)}I", *values), 4)
+
+    def u8(self, value: int) -> None:
+        self.put(bytes((value,)), 1)
+
+    def f64(self, *values: float) -> None:
+        self.put(struct.pack(f"<{len(values)}d", *values), 8)
+
+    def f64_seq(self, values: Sequence[float]) -> None:
+        """A float64[] sequence: its uint32 length, then the values."""
+        self.put(_U32.pack(len(values)), 4)
+        if len(values):
+            self.f64(*values)
+
+    def cdr(self) -> bytes:
+        return b"".join(self.parts)
 
 
 def _header(t: float, frame_id: str) -> Any:
@@ -102,7 +164,7 @@ def _vec(xyz: Sequence[float]) -> Any:
 
 def clock(t: float) -> bytes:
     """rosgraph_msgs/Clock."""
-    return _ser(_T[TYPES["clock"]](clock=stamp(t)))
+    return _CDR_LE + _TIME.pack(*_sec_nsec(t))
 
 
 def pointcloud2(t: float, frame_id: str, fields: Mapping[str, np.ndarray]) -> bytes:
@@ -112,15 +174,19 @@ def pointcloud2(t: float, frame_id: str, fields: Mapping[str, np.ndarray]) -> by
     buf = np.empty(n, dtype=dtype)
     for k, v in fields.items():
         buf[k] = v
-    pf = _T["sensor_msgs/msg/PointField"]
-    pfields = [pf(name=k, offset=dtype.fields[k][1], datatype=_POINTFIELD_TYPES[dtype[k]], count=1)
-               for k in dtype.names or ()]
-    msg = _T[TYPES["pointcloud2"]](
-        header=_header(t, frame_id), height=1, width=n, fields=pfields, is_bigendian=False,
-        point_step=dtype.itemsize, row_step=dtype.itemsize * n,
-        data=buf.view(np.uint8).reshape(-1), is_dense=True,
-    )
-    return _ser(msg)
+    c = _Cdr()
+    c.header(t, frame_id)
+    c.u32(1, n, len(dtype.names or ()))  # height, width, the PointFields
+    for k in dtype.names or ():
+        c.put(_cdr_name(k), 4)
+        c.u32(dtype.fields[k][1])
+        c.u8(_POINTFIELD_TYPES[dtype[k]])
+        c.u32(1)
+    c.u8(0)  # little endian
+    c.u32(dtype.itemsize, dtype.itemsize * n, buf.nbytes)  # point_step, row_step, the data's length
+    c.put(buf.tobytes(), 1)
+    c.u8(1)  # dense
+    return c.cdr()
 
 
 def cloud_points(msg: Any) -> np.ndarray:
@@ -132,33 +198,41 @@ def cloud_points(msg: Any) -> np.ndarray:
     return np.frombuffer(bytes(msg.data), dtype=dtype, count=msg.width * msg.height)
 
 
+def _stamped_f64(t: float, frame: str, values: Iterable[float]) -> bytes:
+    """A Header followed by float64 fields: PointStamped, Vector3Stamped, WrenchStamped, FluidPressure."""
+    c = _Cdr()
+    c.header(t, frame)
+    c.f64(*(float(v) for v in values))
+    return c.cdr()
+
+
 def point_stamped(t: float, frame: str, x: float, y: float, z: float) -> bytes:
     """geometry_msgs/PointStamped."""
-    p = _T["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=float(z))
-    return _ser(_T[TYPES["point_stamped"]](header=_header(t, frame), point=p))
+    return _stamped_f64(t, frame, (x, y, z))
 
 
 def vector3_stamped(t: float, frame: str, x: float, y: float, z: float) -> bytes:
     """geometry_msgs/Vector3Stamped."""
-    return _ser(_T[TYPES["vector3_stamped"]](header=_header(t, frame), vector=_vec((x, y, z))))
+    return _stamped_f64(t, frame, (x, y, z))
 
 
 def wrench_stamped(t: float, frame: str, force3: Sequence[float], torque3: Sequence[float]) -> bytes:
     """geometry_msgs/WrenchStamped."""
-    w = _T["geometry_msgs/msg/Wrench"](force=_vec(force3), torque=_vec(torque3))
-    return _ser(_T[TYPES["wrench_stamped"]](header=_header(t, frame), wrench=w))
+    return _stamped_f64(t, frame, (*force3[:3], *torque3[:3]))
 
 
 def joint_state(t: float, names: Sequence[str], positions: Iterable[float],
                 velocities: Iterable[float], efforts: Iterable[float]) -> bytes:
     """sensor_msgs/JointState (empty frame_id)."""
-    def f64(a: Iterable[float]) -> np.ndarray:
-        return np.asarray(list(a), dtype=np.float64)
-
-    return _ser(_T[TYPES["joint_state"]](
-        header=_header(t, ""), name=list(names), position=f64(positions),
-        velocity=f64(velocities), effort=f64(efforts),
-    ))
+    c = _Cdr()
+    c.header(t, "")
+    names = list(names)
+    c.put(_U32.pack(len(names)), 4)
+    for name in names:
+        c.put(_cdr_name(name), 4)
+    for values in (positions, velocities, efforts):
+        c.f64_seq([float(v) for v in values])
+    return c.cdr()
 
 
 def float64(v: float) -> bytes:
@@ -168,17 +242,25 @@ def float64(v: float) -> bytes:
 
 def diagnostic_array(t: float, statuses: Iterable[tuple[str, int, str, Mapping[str, str]]]) -> bytes:
     """diagnostic_msgs/DiagnosticArray from (name, level, message, {key: value}) tuples."""
-    kv = _T["diagnostic_msgs/msg/KeyValue"]
-    st = [_T["diagnostic_msgs/msg/DiagnosticStatus"](
-        level=int(level), name=name, message=message, hardware_id="sph_ros",
-        values=[kv(key=str(k), value=str(v)) for k, v in values.items()],
-    ) for name, level, message, values in statuses]
-    return _ser(_T[TYPES["diagnostic_array"]](header=_header(t, ""), status=st))
+    statuses = list(statuses)
+    c = _Cdr()
+    c.header(t, "")
+    c.u32(len(statuses))
+    for name, level, message, values in statuses:
+        c.u8(int(level))
+        c.put(_cdr_name(name), 4)
+        c.put(_cdr_string(message), 4)
+        c.put(_cdr_name("sph_ros"), 4)  # hardware_id
+        c.u32(len(values))
+        for k, v in values.items():
+            c.put(_cdr_name(str(k)), 4)
+            c.put(_cdr_string(str(v)), 4)
+    return c.cdr()
 
 
 def fluid_pressure(t: float, frame: str, pascal: float) -> bytes:
     """sensor_msgs/FluidPressure (variance 0: unknown)."""
-    return _ser(_T[TYPES["fluid_pressure"]](header=_header(t, frame), fluid_pressure=float(pascal), variance=0.0))
+    return _stamped_f64(t, frame, (pascal, 0.0))
 
 
 def _point(xyz: Sequence[float]) -> Any:
