@@ -294,3 +294,15 @@ def test_loads_of_a_box_and_a_cylinder_side_by_side():
     exact_pile = -RHO * G * (H - PILE_TOP) * np.pi * PILE_R ** 2
     assert abs(rec["box"][0][2] - exact_box) < RHO * G * 1.3 * 0.025 * 0.1 * 0.2
     assert abs(rec["pile"][0][2] - exact_pile) < RHO * G * 1.3 * 0.025 * np.pi * PILE_R ** 2
+
+
+def test_resultant_moment_is_the_cross_product_sum():
+    # The moment is written out component by component; it must be sum (r_b - ref) x F_b exactly.
+    from sph_ros.measure.sampler import resultant
+
+    rng = np.random.default_rng(3)
+    for n in (0, 1, 40):
+        r, fb, ref = rng.normal(size=(n, 3)), rng.normal(size=(n, 3)), rng.normal(size=3)
+        force, moment = resultant(r, fb, ref)
+        np.testing.assert_array_equal(force, fb.sum(axis=0))
+        np.testing.assert_array_equal(moment, np.cross(r - ref, fb).sum(axis=0))

@@ -30,6 +30,7 @@ class Outputs:
         self.rerun = None
         self._csv_file = None
         self._csv = None
+        self._columns = None
         self.required = set()
         self.errors = []  # (what, message) noted during the run
         self._rerun_file = bool(o.rerun)
@@ -105,12 +106,15 @@ class Outputs:
         return f" (the disk is full: {free} bytes free in {self.out_dir})" if free < (1 << 20) else ""
 
     def sample(self, rec):
-        """One row of measurements.csv."""
+        """One row of measurements.csv (the first record's columns: a record of other columns is refused)."""
         row = flatten(rec)
         if self._csv is None:
-            self._csv = csv.DictWriter(self._csv_file, fieldnames=list(row))
-            self._csv.writeheader()
-        self._csv.writerow(row)
+            self._columns = list(row)
+            self._csv = csv.writer(self._csv_file)
+            self._csv.writerow(self._columns)
+        elif list(row) != self._columns:
+            raise ValueError(f"a record with other columns than measurements.csv's: {sorted(row)}")
+        self._csv.writerow(row.values())
 
     def close(self):
         """Close every file (each on its own: one failing does not keep the others open); safe to call

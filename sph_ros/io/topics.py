@@ -219,6 +219,7 @@ class SceneTopics:
         resolve = resolve or (lambda n: n if n.startswith("/") else "/" + n)
         self.entries = [(resolve(t.name(i)), t, i) for t in REGISTRY for i in t.instances(scene)]
         self.by_name = {name: (t, i) for name, t, i in self.entries}
+        self.by_source = {source: [(n, t, i) for n, t, i in self.entries if t.source == source] for source in SCHEDULE}
 
     def published(self):
         """[(resolved name, Topic, instance)] of what the solver publishes."""
@@ -236,7 +237,7 @@ class SceneTopics:
 
     def messages(self, source, t, data):
         """[(resolved name, CDR bytes)] of every topic built from `source` (a key of SCHEDULE)."""
-        return [(n, topic.build(self, t, data, i)) for n, topic, i in self.entries if topic.source == source]
+        return [(n, topic.build(self, t, data, i)) for n, topic, i in self.by_source[source]]
 
 
 def cloud_fields(solver, include_boundary=False):
@@ -244,11 +245,12 @@ def cloud_fields(solver, include_boundary=False):
     n = solver.n_active if include_boundary else solver.n_fluid
     p = solver.p
     pos, vel = p.pos[:n], p.vel[:n]
-    if solver.dim == 2:
+    if solver.dim == 2:  # the x-z plane is y = 0
         zero = np.zeros(n)
-        pos = np.stack([pos[:, 0], zero, pos[:, 1]], axis=1)
-        vel = np.stack([vel[:, 0], zero, vel[:, 1]], axis=1)
-    return {"x": pos[:, 0], "y": pos[:, 1], "z": pos[:, 2], "vx": vel[:, 0], "vy": vel[:, 1], "vz": vel[:, 2],
+        x, y, z, vx, vy, vz = pos[:, 0], zero, pos[:, 1], vel[:, 0], zero, vel[:, 1]
+    else:
+        x, y, z, vx, vy, vz = pos[:, 0], pos[:, 1], pos[:, 2], vel[:, 0], vel[:, 1], vel[:, 2]
+    return {"x": x, "y": y, "z": z, "vx": vx, "vy": vy, "vz": vz,
             "pressure": solver.pressures()[:n], "density": p.rho[:n], "kind": p.kind[:n].astype(np.uint8)}
 
 

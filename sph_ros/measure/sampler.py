@@ -33,8 +33,12 @@ def still_level(scene, g):
 
 
 def resultant(r, fb, ref):
-    """Force F = sum F_b and moment M = sum (r_b - ref) x F_b of point forces F_b at r_b."""
-    return fb.sum(axis=0), np.cross(r - ref, fb).sum(axis=0)
+    """Force F = sum F_b and moment M = sum (r_b - ref) x F_b of point forces F_b at r_b (the cross
+    product written out: np.cross's own set-up costs more than the products for a body's particles)."""
+    d = r - ref
+    m = np.stack([d[:, 1] * fb[:, 2] - d[:, 2] * fb[:, 1], d[:, 2] * fb[:, 0] - d[:, 0] * fb[:, 2],
+                  d[:, 0] * fb[:, 1] - d[:, 1] * fb[:, 0]], axis=1)
+    return fb.sum(axis=0), m.sum(axis=0)
 
 
 def force_profile(r, fb, edges):
@@ -92,17 +96,17 @@ class Measurements:
 
     def surfaces(self, columns, press=None):
         """Highest z where the kernel mass sum (eq. 23) reaches rho0/2 over each (x[, y]) of columns: a scan
-        at h/2 from the top, then a grid of spacing h/(2 FINE) inside the scan's step from wet to dry, its
-        highest wet point and the next one above averaged; the floor where a gauge is dry. Two kernel-sum
-        calls for all gauges together; press: the pressures of the sample (any array of the particles'
-        length: only the mass sum is read)."""
+        at h/2 from the top, then a grid of spacing h/(2 FINE) inside the scan's step from wet to dry
+        (_refine); the floor where a column is dry. Two kernel-sum calls for all columns together.
+        press: the particles' pressures (only the mass sum is read; default: the solver's now)."""
         press = self.solver.pressures() if press is None else press
-        rho_half = 0.5 * self.scene.physics.rho0
         zs = self.scan_z
-        wet = (self._sums(_columns(columns, zs), press)[:, 0] >= rho_half).reshape(len(columns), len(zs))
+        sums = self._sums(_columns(columns, zs), press)[:, 0].reshape(len(columns), len(zs))
+        wet = sums >= 0.5 * self.scene.physics.rho0  # eq. 23
         first = np.argmax(wet, axis=1)  # the first wet point from the top
-        out = np.where(wet.any(axis=1), zs[first], self.floor)
-        cut = np.nonzero(wet.any(axis=1) & (first > 0))[0]
+        found = wet.any(axis=1)
+        out = np.where(found, zs[first], self.floor)
+        cut = np.nonzero(found & (first > 0))[0]
         if len(cut):
             out[cut] = self._refine(columns[cut], zs[first[cut]], zs[first[cut] - 1], press)
         return out
@@ -112,7 +116,8 @@ class Measurements:
         step of a grid of FINE steps whose lower end is wet (FINE = 64: the interval bisection to h/100
         ends on, which it equals wherever the mass sum crosses rho0/2 once in the interval)."""
         z = lo[:, None] + (hi - lo)[:, None] * self.fine_steps[None, 1:-1]  # the interior points
-        inner = self._sums(_columns(columns, z), press)[:, 0].reshape(z.shape) >= 0.5 * self.scene.physics.rho0
+        sums = self._sums(_columns(columns, z), press)[:, 0].reshape(z.shape)
+        inner = sums >= 0.5 * self.scene.physics.rho0  # eq. 23
         z = np.concatenate([lo[:, None], z, hi[:, None]], axis=1)
         wet = np.concatenate([np.ones((len(lo), 1), bool), inner, np.zeros((len(lo), 1), bool)], axis=1)
         k = FINE - np.argmax(wet[:, ::-1], axis=1)  # the highest wet point
