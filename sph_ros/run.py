@@ -104,7 +104,8 @@ def run(scene_path, out=None, overrides=(), t_end=None, progress=True, overwrite
         sim = None
         status, reason = "ok", ""
         try:
-            sim = signals.sim = Simulation(scene, out or default_out(scene.name), overwrite=overwrite, start=False)
+            sim = signals.sim = Simulation(scene, out or default_out(scene.name), overwrite=overwrite, start=False,
+                                            tune_threads=True)
             sim.start()
             if signals.reason:  # a signal while the first outputs were written
                 raise Interrupted(signals.reason)

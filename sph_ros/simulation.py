@@ -24,6 +24,7 @@ from .io.outputs import RERUN_PORT, Outputs, check_port_free
 from .measure import Measurements
 from .outdir import OutputFolder
 from .scene.geometry import build_setup
+from .threads import ThreadTuner
 
 SUMMARY_RESERVE = 64 * 1024  # bytes set aside at the start for summary.json, so a full disk cannot lose it
 
@@ -94,14 +95,15 @@ class Records:
 class Simulation:
     def __init__(self, scene, out_dir, publish=None, sample_every=None, particles_every=None,
                  rerun_connect=None, rerun_serve=False, topics=None, overwrite=True, keep_records=False,
-                 start=True):
+                 start=True, tune_threads=False):
         """Claims out_dir at once (sph_ros.outdir.OutputError if it cannot be used: nothing else is done
         then); with start=True (default) also sets the run up (start()).
 
         topics: the scene's io.topics.SceneTopics (the node's namespace and frames); default: the root
         namespace of a headless run. overwrite: replace a previous run in out_dir (else OutputError).
         keep_records: keep every measurement record in memory (self.records), for a caller that
-        evaluates them afterwards."""
+        evaluates them afterwards. tune_threads: choose the Numba thread count while running
+        (sph_ros/threads.py) unless one was given; for live runs, whose speed is the point."""
         self.scene = scene
         self.out_dir = Path(out_dir)
         self.publish = publish
@@ -110,6 +112,7 @@ class Simulation:
         self.warnings = []
         self.solver = self.setup = self.measure = self.outputs = None
         self.records = Records(keep_records)
+        self.tuner = ThreadTuner() if tune_threads and ThreadTuner.wanted() else None
         self.compile_s, self.run_wall, self.run_steps, self.max_density_error = None, 0.0, 0, 0.0
         self.energy0 = (None, None)
         self.wall_start = time.perf_counter()
@@ -195,6 +198,8 @@ class Simulation:
         else:
             self.run_wall += dt
             self.run_steps += 1
+            if self.tuner is not None:
+                self.tuner.after_step(dt)
         self.emit()
         if s.n_fluid == 0:
             self._stop_unstable(FluidLost(s.t, s.steps, s.removed))
@@ -245,6 +250,7 @@ class Simulation:
                 "particles_removed": s.removed, "boundary_penetrations": s.penetrations, "particle_steps_per_s": rate,
                 "steps_per_s": self.run_steps / self.run_wall if self.run_wall > 0 else 0.0,
                 "real_time_factor": s.t / max(time.perf_counter() - self.wall_start, 1e-9),
+                "threads": self.tuner.current if self.tuner is not None else numba_threads(),
                 "max_density_error": s.density_error()}
 
     def diagnostics(self):
@@ -281,7 +287,8 @@ class Simulation:
                     "drift_of_total": (ek + ep) - (ek0 + ep0)}})
         out.update({"samples": len(self.records), "verdict": verdict, "reason": self.reason,
                     "warnings": list(self.warnings),
-                    "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1))})
+                    "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1)),
+                    "thread_tuning": self.tuner.summary() if self.tuner is not None else None})
         return out
 
     def close(self, status=None, reason=None):
@@ -362,6 +369,12 @@ class Simulation:
                         pass
             sys.stderr.write(f"sph-ros: could not write {final} ({e}); summary:\n{text}\n")
         self._reserve = None
+
+
+def numba_threads():
+    import numba
+
+    return numba.get_num_threads()
 
 
 def _next_tick(t, every):

@@ -256,7 +256,7 @@ class SolverBase:
         self.sim = NodeSimulation(self, self.scene, self._episode_dir(), publish=self._publish,
                                   sample_every=sample_every, particles_every=particles_every,
                                   rerun_connect=self.cfg.rerun_connect or None, rerun_serve=self.cfg.rerun_serve,
-                                  topics=self.topics)
+                                  topics=self.topics, tune_threads=True)
         self.drives = {d.name: d for d in self.sim.setup.drives}
         self._pace_ref = None
         self._handshake = self.cfg.lockstep and bool(self.drives)
