@@ -184,7 +184,8 @@ def child_case(spec, out, quick, profile):
             "skin_over_support": s.setup.skin_factor, "max_density_error": s.density_error()}
 
 
-# What delta-SPH and the kernel cost: (label, overrides), all on the modern profile's integrator.
+# What the kernel, delta-SPH, XSPH and mDBC cost: (label, overrides), all on the modern profile's
+# integrator; each label is the one before its last " + " plus one option.
 SCHEME_COST = [
     ("cubic spline", ["resolution.kernel=cubic_spline", "physics.density_diffusion=0"]),
     ("cubic spline + delta-SPH Fourtakas 0.1", ["resolution.kernel=cubic_spline", "physics.density_diffusion=0.1",
@@ -192,6 +193,11 @@ SCHEME_COST = [
     ("Wendland C2", ["resolution.kernel=wendland_c2", "physics.density_diffusion=0"]),
     ("Wendland C2 + delta-SPH Fourtakas 0.1", ["resolution.kernel=wendland_c2", "physics.density_diffusion=0.1",
                                                "physics.diffusion_variant=fourtakas"]),
+    ("Wendland C2 + delta-SPH Fourtakas 0.1 + XSPH 0.5", ["resolution.kernel=wendland_c2",
+                                                          "physics.density_diffusion=0.1",
+                                                          "physics.diffusion_variant=fourtakas", "physics.xsph_eps=0.5"]),
+    ("Wendland C2 + delta-SPH Fourtakas 0.1 + mDBC", ["resolution.kernel=wendland_c2", "physics.density_diffusion=0.1",
+                                                      "physics.diffusion_variant=fourtakas", "boundary.method=mdbc"]),
 ]
 
 
@@ -471,12 +477,13 @@ def markdown(r):
         lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
     sc = r["scheme_cost"]
     base = {v["label"]: v for v in sc["variants"]}
-    lines += ["", f"What the kernel and delta-SPH cost (2D dx = {sc['dx']:.4g}, {sc['particles']} particles, the "
-                  "modern profile otherwise (symplectic, h = sqrt(2) dx), 2 threads, timed in turns, best of 5):", "",
-              "| variant | ms per rate evaluation | ms per step | per step against the same kernel without delta-SPH |",
+    lines += ["", f"What the kernel, delta-SPH, XSPH and mDBC cost (2D dx = {sc['dx']:.4g}, {sc['particles']} "
+                  "particles, the modern profile otherwise (symplectic, h = sqrt(2) dx), 2 threads, timed in turns, "
+                  "best of 5):", "",
+              "| variant | ms per rate evaluation | ms per step | per step against the variant without its last option |",
               "| --- | --- | --- | --- |"]
     for v in sc["variants"]:
-        ref = base[v["label"].split(" + ")[0]]
+        ref = base[" + ".join(v["label"].split(" + ")[:-1]) or v["label"]]
         lines.append(f"| {v['label']} | {1e3 * v['rates_s']:.2f} | {1e3 * v['step_s']:.2f} | "
                      f"{v['step_s'] / ref['step_s'] - 1:+.1%} |")
     lines.append("")
