@@ -241,8 +241,9 @@ class SolverBase:
         self.cfg = self.scene = None
 
     def topic_types(self):
-        """[(resolved name, ROS type)] of what the node publishes."""
-        return [(n, t.type) for n, t, _ in self.topics.published()]
+        """[(resolved name, ROS type)] of what the node publishes live (not the topics whose message
+        package is missing here: those go to the log only)."""
+        return [(n, t.type) for n, t, _ in self.topics.published() if n in self._pubs]
 
     # --- episodes -------------------------------------------------------------------------------------
     def _episode_dir(self):
