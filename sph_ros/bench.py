@@ -154,9 +154,13 @@ def _window(s, steps, threads):
 
 
 def _solver_bytes(s):
-    arrays = [getattr(s.p, f) for f in s.p.FIELDS] + [v for v in vars(s).values() if isinstance(v, np.ndarray)]
-    arrays += [v for v in vars(s.nl).values() if isinstance(v, np.ndarray)] + list(s.initial.values())
-    return sum(a.nbytes for a in arrays)
+    """Bytes of the particle arrays and of the arrays the solver, its neighbour list and its integrator
+    hold (each array once), and of the initial state kept for reset."""
+    objs = (s, s.nl, s.integrator)
+    arrays = [getattr(s.p, f) for f in s.p.FIELDS] + [v for o in objs for v in vars(o).values()]
+    arrays += list(s.initial.values())
+    arrays = {id(a): a for a in arrays if isinstance(a, np.ndarray)}
+    return sum(a.nbytes for a in arrays.values())
 
 
 def child_case(spec, out, quick, profile):

@@ -56,18 +56,21 @@ def cell_keys(pos, kind, origin, inv_cell, shape, strides, ncells, keys):
 
 
 @njit(cache=True)
-def counting_sort(keys, start, fill, perm):
-    """Stable counting sort: perm lists particles by key; start[k]:start[k+1] is bin k."""
+def counting_sort(keys, start, perm):
+    """Stable counting sort: perm lists particles by key; start[k]:start[k+1] is bin k. The bins fill
+    through start itself (start[k] advances to the end of bin k), which then shifts back by one bin."""
     start[:] = 0
     for i in range(keys.shape[0]):
         start[keys[i] + 1] += 1
     for k in range(start.shape[0] - 1):
         start[k + 1] += start[k]
-    fill[:] = start[:-1]
     for i in range(keys.shape[0]):
         k = keys[i]
-        perm[fill[k]] = i
-        fill[k] += 1
+        perm[start[k]] = i
+        start[k] += 1
+    for k in range(start.shape[0] - 1, 0, -1):  # start[k] is now the end of bin k: the start of bin k + 1
+        start[k] = start[k - 1]
+    start[0] = 0
 
 
 BINS = 16  # per colour: runs of tiles of about equal work, split between the threads
@@ -153,16 +156,20 @@ def tiles(start, ptr, s0, s1, n0, n1, seg_lo, seg_hi, bins):
 
 
 class NeighbourList:
-    """Keeps particles sorted by cell and their neighbour list fresh (rebuilt only when needed)."""
+    """Keeps particles sorted by cell and their neighbour list fresh (rebuilt only when needed).
+
+    The sort's keys and perm are int32 where the cell and particle indices fit; what the pair loops and
+    mDBC read (start, ptr, split, seg_lo, seg_hi) stays int64: they are compiled with fastmath, whose
+    code, and so the rounding of the sums, may depend on the index types."""
 
     def __init__(self, grid, support, skin, n):
         self.grid = grid
         self.support = float(support)  # the kernel's support radius in units of h
         self.skin = float(skin)
-        self.keys = np.empty(n, dtype=np.int64)
+        idx = np.int32 if max(n, 2 * grid.ncells + 2) < 2 ** 31 - 1 else np.int64
+        self.keys = np.empty(n, dtype=idx)
         self.start = np.empty(2 * grid.ncells + 2, dtype=np.int64)
-        self.fill = np.empty(2 * grid.ncells + 1, dtype=np.int64)
-        self.perm = np.empty(n, dtype=np.int64)
+        self.perm = np.empty(n, dtype=idx)
         self.ptr = np.zeros(n + 1, dtype=np.int64)
         self.split = np.zeros(n, dtype=np.int64)
         self.forward = grid.offsets[grid.offsets > 0]
@@ -172,30 +179,36 @@ class NeighbourList:
         self.bins = np.zeros((4, BINS + 1), dtype=np.int64)
         self.nbr = np.empty(0, dtype=np.int32)
         self.pos_built = None
-        self.scratch = None
         self.builds = 0
 
-    def _permute(self, arrays):
-        """Reorder each array's rows by perm in place, through one reused scratch buffer."""
+    def _permute(self, arrays, scratch):
+        """Reorder each array's rows by perm in place, through the scratch buffer (as many bytes as the
+        largest array)."""
+        flat = scratch.reshape(-1).view(np.uint8)
         for a in arrays:
-            if self.scratch is None or self.scratch.nbytes < a.nbytes:
-                self.scratch = np.empty(a.nbytes, dtype=np.uint8)
-            buf = self.scratch[:a.nbytes].view(a.dtype).reshape(a.shape)
+            buf = flat[:a.nbytes].view(a.dtype).reshape(a.shape)
             np.take(a, self.perm, axis=0, out=buf, mode="clip")  # mode="clip": unbuffered
             a[...] = buf
 
     def sort(self, parts, extra=()):
-        """Reorder particles (and the per-row arrays in extra) by (block, cell); returns (n_fluid, n_boundary)."""
+        """Reorder particles (and the per-row arrays in extra) by (block, cell); returns (n_fluid, n_boundary).
+        The positions at the last build (pos_built) serve as the reorder's scratch: build refreshes them."""
         g = self.grid
         cell_keys(parts.pos, parts.kind, g.origin, 1.0 / g.cell, g.shape, g.strides, g.ncells, self.keys)
-        counting_sort(self.keys, self.start, self.fill, self.perm)
-        self._permute([getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys])
+        counting_sort(self.keys, self.start, self.perm)
+        if self.pos_built is None:
+            self.pos_built = np.empty_like(parts.pos)
+        arrays = [getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys]
+        if max(a.nbytes for a in arrays) > self.pos_built.nbytes:
+            raise ValueError("a per-row array is larger than the positions")
+        self._permute(arrays, self.pos_built)
         n_fluid = int(self.start[g.ncells])
         n_active = int(self.start[2 * g.ncells])
         return n_fluid, n_active - n_fluid
 
     def build(self, parts, n_fluid, n_active):
-        """Sorted particles in; CSR half neighbour list (ptr, split, nbr) out. Returns the number of pairs listed."""
+        """Sorted particles in; CSR half neighbour list (ptr, split, nbr) out. Returns the number of pairs listed.
+        A list that outgrows nbr gets a new one 5 % larger, the old one released first."""
         g = self.grid
         args = (n_fluid, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.forward,
                 0.5 * self.support, self.skin)
@@ -205,12 +218,11 @@ class NeighbourList:
         self.ptr[n_fluid + 1:] = self.ptr[n_fluid]
         size = int(self.ptr[n_fluid])
         if size > self.nbr.shape[0]:
+            self.nbr = None  # not held alongside the new one
             self.nbr = np.empty(int(size * 1.05) + 16, dtype=np.int32)  # 5% for the list to grow into
         neighbour_pass(*args, self.ptr, self.nbr, self.split, True)
         tiles(self.start, self.ptr, g.strides[0], g.strides[1], g.shape[0], g.shape[1], self.seg_lo, self.seg_hi,
               self.bins)
-        if self.pos_built is None:
-            self.pos_built = np.empty_like(parts.pos)
         np.copyto(self.pos_built, parts.pos)
         self.builds += 1
         return size - n_fluid

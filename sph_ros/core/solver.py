@@ -74,15 +74,27 @@ class Solver:
     def __init__(self, setup: SolverSetup):
         parts = setup.particles
         # The solver takes over setup.particles: it reorders and advances them in place (build a new
-        # setup for another solver). For reset it keeps only the fields a run changes, in pid order.
+        # setup for another solver). For reset it keeps only the fields a run changes, in pid order, and
+        # of those not the positions where they are the base positions pos0 (a run leaves pos0 as it is)
+        # nor the velocities where all are zero.
         fl = parts.kind == FLUID
         if fl.any() and (np.ptp(parts.h[fl]) > 0.0 or np.ptp(parts.mass[fl]) > 0.0):
             raise ValueError("fluid particles must share one smoothing length and one mass (one lattice): "
                              "the fluid pair loop assumes it")
+        del fl
         self.setup = setup
         self.p = parts
         order = np.argsort(parts.pid, kind="stable")
-        self.initial = {f: getattr(parts, f)[order] for f in self.RESET_FIELDS}
+        self.initial = {}
+        for f in self.RESET_FIELDS:
+            a = getattr(parts, f)
+            if f == "pos" and np.array_equal(a, parts.pos0):
+                self.initial[f] = "pos0"  # reset copies pos0
+            elif f == "vel" and not a.any():
+                self.initial[f] = 0.0
+            else:
+                self.initial[f] = a[order]
+        del order
         self.dim = parts.dim
         if setup.integrator not in INTEGRATORS:
             raise ValueError(f"unknown integrator {setup.integrator!r}; one of {', '.join(INTEGRATORS)}")
@@ -101,12 +113,16 @@ class Solver:
         self.reset()
 
     def reset(self):
-        """Back to the scene's initial state."""
+        """Back to the scene's initial state. The per-row arrays of the last run are released before the
+        new ones are made, so that a reset needs no more memory than the first start."""
+        self.nl = self.integrator = self.acc = self.xsph = self.drho = self.prho2 = self.csound = None
+        self.dtmin = self.num = self.den = self.crossed = self.face_rho = None
         order = np.argsort(self.p.pid, kind="stable")
         if np.any(order != np.arange(self.p.n)):
             self.p.permute(order)
+        del order
         for f, a in self.initial.items():
-            getattr(self.p, f)[...] = a
+            getattr(self.p, f)[...] = getattr(self.p, a) if isinstance(a, str) else a
         n, dim = self.p.n, self.dim
         self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n)
         self.acc = np.zeros((n, dim))
