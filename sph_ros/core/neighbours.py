@@ -158,17 +158,18 @@ def tiles(start, ptr, s0, s1, n0, n1, seg_lo, seg_hi, bins):
 class NeighbourList:
     """Keeps particles sorted by cell and their neighbour list fresh (rebuilt only when needed).
 
-    The sort's keys and perm are int32 where the cell and particle indices fit; what the pair loops and
-    mDBC read (start, ptr, split, seg_lo, seg_hi) stays int64: they are compiled with fastmath, whose
-    code, and so the rounding of the sums, may depend on the index types."""
+    The sort's keys and perm, and start unless wide_start, are int32 where the cell and particle indices
+    fit; what the pair loops read (ptr, split, seg_lo, seg_hi), and start where mDBC reads it (wide_start),
+    stays int64: those loops are compiled with fastmath, whose code, and so the rounding of the sums, may
+    depend on the index types."""
 
-    def __init__(self, grid, support, skin, n):
+    def __init__(self, grid, support, skin, n, wide_start=True):
         self.grid = grid
         self.support = float(support)  # the kernel's support radius in units of h
         self.skin = float(skin)
         idx = np.int32 if max(n, 2 * grid.ncells + 2) < 2 ** 31 - 1 else np.int64
         self.keys = np.empty(n, dtype=idx)
-        self.start = np.empty(2 * grid.ncells + 2, dtype=np.int64)
+        self.start = np.empty(2 * grid.ncells + 2, dtype=np.int64 if wide_start else idx)
         self.perm = np.empty(n, dtype=idx)
         self.ptr = np.zeros(n + 1, dtype=np.int64)
         self.split = np.zeros(n, dtype=np.int64)

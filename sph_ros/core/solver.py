@@ -124,7 +124,7 @@ class Solver:
         for f, a in self.initial.items():
             getattr(self.p, f)[...] = getattr(self.p, a) if isinstance(a, str) else a
         n, dim = self.p.n, self.dim
-        self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n)
+        self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n, wide_start=self.ghost is not None)
         self.acc = np.zeros((n, dim))
         self.xsph = np.zeros((n, dim))
         self.drho = np.zeros(n)
