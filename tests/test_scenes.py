@@ -165,3 +165,14 @@ def test_json_schema_refuses_what_the_loader_refuses(edit, where):
         load_scene(doc)
     errors = list(jsonschema.Draft202012Validator(js.json_schema()).iter_errors(doc))
     assert errors and any(where == e.validator for e in errors), [(e.validator, e.message) for e in errors]
+
+
+@pytest.mark.parametrize("overrides,cfl", [
+    (["physics.profile=seed"], 0.2),
+    (["physics.profile=modern"], 0.3),
+    (["physics.profile=modern", "time.integrator=verlet"], 0.2),  # Verlet's leapfrog: stable to 0.2 h/c0
+    (["physics.profile=modern", "time.integrator=verlet", "time.cfl=0.25"], 0.25),  # the scene's own wins
+])
+def test_the_profiles_cfl_stays_within_the_integrators_limit(overrides, cfl):
+    scene = load_scene(CONFIG / "still_water_2d.yaml", overrides)
+    assert scene["time"]["cfl"] == cfl

@@ -13,6 +13,7 @@
 
 A field set in the scene (or by an override) wins over its profile.
 """
+from ..core.stepping import acoustic_cfl
 
 PROFILES = {
     "seed": {("resolution", "kernel"): "cubic_spline",
@@ -36,8 +37,14 @@ PROFILE_NAMES = tuple(PROFILES)
 
 
 def apply_profile(scene):
-    """Fill the scheme fields the scene left null from its profile (in place); returns the scene."""
+    """Fill the scheme fields the scene left null from its profile (in place); returns the scene. A CFL
+    number the profile fills in is capped at the integrator's own limit (core/stepping.py acoustic_cfl:
+    0.2 for Verlet, whose leapfrog is stable only to 0.2 h / c0), so that choosing the integrator alone
+    never makes the profile's step unstable; a CFL number the scene sets is its own."""
+    from_profile = scene["time"]["cfl"] is None
     for (section, key), value in PROFILES[scene["physics"]["profile"]].items():
         if scene[section][key] is None:
             scene[section][key] = value
+    if from_profile:
+        scene["time"]["cfl"] = min(scene["time"]["cfl"], acoustic_cfl(scene["time"]["integrator"]))
     return scene
