@@ -9,7 +9,8 @@
   step makes it first order (tests/test_integrators.py; the measurements in docs/validation.md).
   Its variable step takes CFL 0.3 where the seed's takes 0.2: the quick validation's errors are the
   same at 0.2, 0.3 and 0.4 (docs/validation.md), and 0.3 is the largest at which the stability
-  suite's modern rows run as at 0.2 (at 0.4 mDBC's impact onto a wall is caught).
+  suite's modern rows run as at 0.2 (at 0.4 mDBC's impact onto a wall is caught). With
+  `time.integrator: verlet` it is capped at 0.2 (apply_profile).
 
 A field set in the scene (or by an override) wins over its profile.
 """
