@@ -7,8 +7,10 @@ peak memory and start-up are those of one case. Results: bench.json and bench.md
 
 Flowing state: the dam break is first run at k times the spacing up to t_flow (cached in --out), then
 each fluid particle is split into k^d children on its own k-times finer sub-lattice, jittered by
-+-0.1 dx, with the parent's velocity and density, inside the boundary of the fine scene; a few warm-up
-steps follow before timing. At k = 1 the coarse run itself is timed.
++-0.1 dx, with the parent's velocity and density, inside the boundary of the fine scene; SETTLE steps
+at CFL SETTLE_CFL let the jittered children settle (at the modern profile's CFL 0.3 the 3D 396k state
+lost a splash particle to the density guard within 26 steps), then a few warm-up steps at the
+scene's own CFL follow before timing. At k = 1 the coarse run itself is timed.
 """
 import argparse
 import dataclasses
@@ -104,7 +106,16 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
     allp.pid = np.arange(allp.n, dtype=np.int64)
     setup = dataclasses.replace(setup, particles=allp)
     del parts, walls, fluid, allp, pos  # only the setup's particles remain, which the solver takes over
-    return Solver(setup)
+    s = Solver(setup)
+    if k > 1:
+        cfl, setup.cfl = setup.cfl, min(setup.cfl, SETTLE_CFL)
+        for _ in range(SETTLE):
+            s.step()
+        setup.cfl = cfl
+    return s
+
+
+SETTLE, SETTLE_CFL = 20, 0.1  # steps and CFL number that let a refined state settle before it is timed
 
 
 def _pairs_within(s):

@@ -36,9 +36,11 @@ def test_no_particle_inside_a_solid_is_filtered_out():
     rng = np.random.default_rng(3)
     disp = np.array([0.05])
     near = np.zeros(grid.ncells, np.uint8)
-    near_cells(sol.normal, sol.offset, sol.body, sol.ptr, disp, grid.origin, grid.cell, grid.strides, grid.cell,
-               near)
     x = rng.uniform(setup.domain_lo, setup.domain_hi, size=(200_000, 2))
+    start = np.zeros(grid.ncells + 1, np.int64)  # fluid cell starts, as the sort leaves them
+    start[1:] = np.cumsum(np.bincount(_cells(grid, x), minlength=grid.ncells))
+    near_cells(sol.normal, sol.offset, sol.body, sol.ptr, disp, grid.origin, grid.cell, grid.strides, grid.cell,
+               start, near)
     step = rng.normal(size=x.shape)
     step *= (0.5 * skin * rng.uniform(size=len(x)) / np.linalg.norm(step, axis=1))[:, None]
     later = x + step  # where each point may be by the next sort

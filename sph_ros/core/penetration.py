@@ -40,14 +40,18 @@ class SolidRegions(NamedTuple):
 
 
 @njit(cache=True)
-def near_cells(normal, offset, body, ptr, disp, origin, cell, strides, margin, near):
-    """near[c] = 1 for every grid cell whose box may come within margin of a solid, else 0. A box is far
-    from a solid when one of its planes has the whole box at least margin outside it: c_k + margin -
-    min over the box of n_k . x <= 0 (a test that may keep a far cell, never drops a near one)."""
+def near_cells(normal, offset, body, ptr, disp, origin, cell, strides, margin, start, near):
+    """near[c] = 1 for every grid cell holding fluid (start[c] < start[c + 1], the sorted fluid's cell
+    starts) whose box may come within margin of a solid, else 0. A box is far from a solid when one of
+    its planes has the whole box at least margin outside it: c_k + margin - min over the box of
+    n_k . x <= 0 (a test that may keep a far cell, never drops a near one). Cells without fluid are
+    skipped: a fluid particle's cell is the one it was sorted into."""
     dim = origin.shape[0]
     lo = np.empty(dim)  # the cell's lower corner
     near[:] = 0
     for c in range(near.shape[0]):
+        if start[c + 1] == start[c]:
+            continue
         rest = c
         for d in range(dim):
             ic = rest // strides[d]

@@ -173,7 +173,7 @@ class Solver:
         # a particle stays within half the skin of its cell until the next build, and so does a piston:
         # a margin of one cell (> the skin) keeps every particle that can reach a solid
         near_cells(sol.normal, sol.offset, sol.body, sol.ptr, self.disp, g.origin, g.cell, g.strides, g.cell,
-                   self.near)
+                   self.nl.start, self.near)
         self.moved = 0.0
 
     def _keep_list_valid(self):
