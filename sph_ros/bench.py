@@ -116,6 +116,11 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
 
 
 SETTLE, SETTLE_CFL = 20, 0.1  # steps and CFL number that let a refined state settle before it is timed
+# The refined 3D states run at CFL 0.2 under both profiles: at the modern profile's 0.3 the 396k state is
+# caught by the density guard at step 43, even after settling (a child of the splash expands to 0.41
+# rho0). Particle-steps per second do not depend on the CFL number; the 2D rows (PySPH's case) keep
+# each profile's own.
+CASE_CFL = {2: [], 3: ["time.cfl=0.2"]}
 
 
 def _pairs_within(s):
@@ -182,7 +187,7 @@ def child_case(spec, out, quick, profile):
 
     dim, dx_c, k = spec
     base_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    s = _flowing_solver(dim, dx_c, k, out, overrides=[f"physics.profile={profile}"])
+    s = _flowing_solver(dim, dx_c, k, out, overrides=[f"physics.profile={profile}", *CASE_CFL[dim]])
     for _ in range(10):  # warm-up: JIT cache load, first rebuilds after the split
         s.step()
     work = PARTICLE_STEPS[dim] * (0.1 if quick else 1.0)
