@@ -24,6 +24,7 @@ from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
 from .kernel import dshape_of, shape_of
+from .neighbours import cell_of
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
 _CACHE = {}
@@ -99,14 +100,9 @@ def build(kernel):
                 vw[:] = 0.0
                 if kind[b] == 2:
                     vw[0] = speed[body[b]]
-                c0 = 0
-                inside = True
                 for d in range(dim):
                     xg[d] = pos[b, d] + 2.0 * depth[b] * normal[b, d]
-                    ic = int((xg[d] - origin[d]) * inv_cell)
-                    if ic < 1 or ic > shape[d] - 2:
-                        inside = False
-                    c0 += ic * strides[d]
+                c0, inside = cell_of(xg, origin, inv_cell, shape, strides)
                 if inside:
                     for o in offsets:
                         cc = c0 + o

@@ -39,6 +39,20 @@ class Grid:
         self.offsets = (offs @ strides).astype(np.int64)
 
 
+@njit(cache=True, inline="always")
+def cell_of(x, origin, inv_cell, shape, strides):
+    """(the index of the grid cell holding point x, whether that cell is inside the padded grid's
+    interior, i.e. has a whole stencil of neighbour cells)."""
+    c = 0
+    inside = True
+    for d in range(origin.shape[0]):
+        ic = int((x[d] - origin[d]) * inv_cell)
+        if ic < 1 or ic > shape[d] - 2:
+            inside = False
+        c += ic * strides[d]
+    return c, inside
+
+
 @njit(parallel=True, cache=True)
 def cell_keys(pos, kind, origin, inv_cell, shape, strides, ncells, keys):
     """Sort key of every particle: its cell, offset by ncells for boundary, 2*ncells if removed."""

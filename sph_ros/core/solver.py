@@ -110,6 +110,7 @@ class Solver:
         self.ghost = mdbc.build(self.kernel) if setup.boundary == "mdbc" else None
         self.velocity_mode = mdbc.VELOCITY.index(setup.boundary_velocity)
         self.relaxing = bool(parts.relax.any())
+        self.solids = setup.solids if setup.solids is not None else SolidRegions.none(self.dim)  # for the guard
         self.reset()
 
     def reset(self):
@@ -169,7 +170,7 @@ class Solver:
         self.n_fluid, nb = self.nl.sort(self.p, rows)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
-        sol, g = self._solids(), self.grid
+        sol, g = self.solids, self.grid
         # a particle stays within half the skin of its cell until the next build, and so does a piston:
         # a margin of one cell (> the skin) keeps every particle that can reach a solid
         near_cells(sol.normal, sol.offset, sol.body, sol.ptr, self.disp, g.origin, g.cell, g.strides, g.cell,
@@ -268,13 +269,9 @@ class Solver:
         rho[flag & wet] = self.num[sel][flag & wet] / self.den[sel][flag & wet]
         rho[flag & ~wet] = self.setup.rho0
 
-    def _solids(self):
-        s = self.setup
-        return s.solids if s.solids is not None else SolidRegions.none(self.dim)
-
     def _guard(self):
         s, p = self.setup, self.p
-        sol = self._solids()
+        sol = self.solids
         code, i, removed, crossings, ci, cs = itg.guard(
             self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.kind, p.pid, s.domain_lo, s.domain_hi,
             s.rho_band[0] * s.rho0, s.rho_band[1] * s.rho0, sol.normal, sol.offset, sol.body, sol.ptr, self.disp,

@@ -4,7 +4,10 @@ import math
 from numba import njit
 
 from ..core.digest import SOURCES_DIGEST
+from ..core.eos import sound_speed
 from ..core.kernel import dshape_of, shape_of
+from ..core.neighbours import cell_of
+from ..core.terms import viscosity
 
 _CACHE = {}
 
@@ -33,13 +36,7 @@ def point_sums_of(kernel):
         for p in range(points.shape[0]):
             for c in range(out.shape[1]):
                 out[p, c] = 0.0
-            c0 = 0
-            inside = True
-            for d in range(dim):
-                ic = int((points[p, d] - origin[d]) * inv_cell)
-                if ic < 1 or ic > shape[d] - 2:
-                    inside = False
-                c0 += ic * strides[d]
+            c0, inside = cell_of(points[p], origin, inv_cell, shape, strides)
             if not inside:
                 continue
             for o in offsets:
@@ -79,8 +76,8 @@ def pair_loads_of(kernel):
     digest = SOURCES_DIGEST
 
     @njit(cache=True)
-    def pair_loads(rows, pos, vel, rho, press, mass, h, alpha, csound, start, origin, inv_cell, shape, strides,
-                   offsets, out):
+    def pair_loads(rows, pos, vel, rho, press, mass, h, alpha, rho0, c0, gamma, start, origin, inv_cell, shape,
+                   strides, offsets, out):
         """The force the fluid exerts on each boundary particle b in rows through the dynamic boundary's
         pair terms of the momentum equation (seed eqs. 10-11), out[k] = sum_j m_j m_b (P_j/rho_j^2 +
         P_b/rho_b^2 + Pi_jb) grad_j W_jb, over the fluid j within the support of h_jb = (h_j + h_b)/2: minus
@@ -93,18 +90,13 @@ def pair_loads_of(kernel):
             b = rows[k]
             for d in range(dim):
                 out[k, d] = 0.0
-            c0 = 0
-            inside = True
-            for d in range(dim):
-                ic = int((pos[b, d] - origin[d]) * inv_cell)
-                if ic < 1 or ic > shape[d] - 2:
-                    inside = False
-                c0 += ic * strides[d]
+            home, inside = cell_of(pos[b], origin, inv_cell, shape, strides)
             if not inside:
                 continue
             pb = press[b] / (rho[b] * rho[b])
+            cb = sound_speed(rho[b], rho0, c0, gamma)
             for o in offsets:
-                cc = c0 + o
+                cc = home + o
                 for j in range(start[cc], start[cc + 1]):
                     hij = 0.5 * (h[j] + h[b])
                     r2 = 0.0
@@ -117,10 +109,9 @@ def pair_loads_of(kernel):
                         continue
                     r = math.sqrt(r2)
                     fac = norms[dim - 1] / hij ** (dim + 1) * dshape_of(kid, r / hij) / r
-                    visc = 0.0
-                    if vr < 0.0:  # Monaghan viscosity, approaching pairs only (core/terms.py viscosity)
-                        mu = hij * vr / (r2 + 0.01 * hij * hij)
-                        visc = -alpha * 0.5 * (csound[j] + csound[b]) * mu / (0.5 * (rho[j] + rho[b]))
+                    # Monaghan viscosity (eq. 11), approaching pairs only, as in the solver's pair terms
+                    visc, _ = viscosity(min(vr, 0.0), hij, alpha, sound_speed(rho[j], rho0, c0, gamma), cb,
+                                        1.0 / (r2 + 0.01 * hij * hij), 2.0 / (rho[j] + rho[b]))
                     w = mass[j] * mass[b] * (press[j] / (rho[j] * rho[j]) + pb + visc) * fac
                     for d in range(dim):
                         out[k, d] += w * (pos[j, d] - pos[b, d])

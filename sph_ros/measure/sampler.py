@@ -157,13 +157,10 @@ class Measurements:
         press: the particles' pressures (default: the solver's now)."""
         s = self.solver
         g, nl, p, su = s.grid, s.nl, s.p, s.setup
-        na = s.n_active
-        rho = p.rho[:na]
-        csound = su.c0 * (rho / su.rho0) ** (0.5 * (su.gamma - 1.0))
         out = np.zeros((len(rows), self.dim))
         pair_loads_of(s.kernel)(np.ascontiguousarray(rows, dtype=np.int64), p.pos, p.vel, p.rho,
-                                s.pressures() if press is None else press, p.mass, p.h, su.alpha, csound, nl.start,
-                                g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
+                                s.pressures() if press is None else press, p.mass, p.h, su.alpha, su.rho0, su.c0,
+                                su.gamma, nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, out)
         return out
 
     def _particle_loads(self, kind, body, fluid_side=False, press=None, face=None):
