@@ -26,6 +26,16 @@ def sound_speed(rho, rho0, c0, gamma):
     return c0 * (rho / rho0) ** (0.5 * (gamma - 1.0))
 
 
+@njit(cache=True, inline="always")
+def state(rho, rho0, b, gamma, c0):
+    """(P/rho^2, c) of one particle by eq. 14; for the usual gamma = 7, x^7 and x^3 by multiplication."""
+    if gamma == 7.0:
+        x = rho / rho0
+        x3 = x * x * x
+        return b * (x3 * x3 * x - 1.0) / (rho * rho), c0 * x3
+    return pressure(rho, rho0, b, gamma) / (rho * rho), sound_speed(rho, rho0, c0, gamma)
+
+
 def hydrostatic_density(depth_below_surface, rho0, g, b, gamma):
     """rho = rho0 (1 + rho0 g (H - z) / B)^(1/gamma) (eq. 17); numpy-vectorised."""
     return rho0 * (1.0 + rho0 * g * depth_below_surface / b) ** (1.0 / gamma)

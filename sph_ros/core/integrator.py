@@ -1,12 +1,9 @@
-"""Per-particle updates: equation of state pass, the position updates of the three integrators
+"""Per-particle updates: the position updates of the three integrators
 (core/stepping.py), imposed boundary motion, and the guards run after every step. Dimension-generic;
 O(N), parallel, no allocation."""
 import math
 
-import numpy as np
 from numba import njit, prange
-
-from .eos import pressure, sound_speed
 
 OK = 0
 NON_FINITE = 1
@@ -14,21 +11,6 @@ DENSITY_BAND = 2
 
 
 CHUNKS = 64  # row blocks of the parallel passes that also reduce a maximum (one slot per block)
-
-
-@njit(parallel=True, cache=True)
-def eos_pass(n_active, rho, rho0, b, gamma, c0, prho2, csound):
-    """P/rho^2 with the pressure of eq. 14, and the sound speed."""
-    if gamma == 7.0:  # the usual exponent: x^7 and x^3 by multiplication instead of pow
-        for i in prange(n_active):
-            x = rho[i] / rho0
-            x3 = x * x * x
-            prho2[i] = b * (x3 * x3 * x - 1.0) / (rho[i] * rho[i])  # eq. 14
-            csound[i] = c0 * x3  # c = c0 (rho/rho0)^((gamma-1)/2)
-        return
-    for i in prange(n_active):
-        prho2[i] = pressure(rho[i], rho0, b, gamma) / (rho[i] * rho[i])
-        csound[i] = sound_speed(rho[i], rho0, c0, gamma)
 
 
 @njit(parallel=True, cache=True)
@@ -275,8 +257,3 @@ def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s
         if out[0] != OK:
             return out[0], out[1], removed, crossings, ci, cs
     return OK, -1, removed, crossings, ci, cs
-
-
-def min_dt(dtmin, n_fluid):
-    """Smallest per-particle time-step bound (fluid rows)."""
-    return float(np.min(dtmin[:n_fluid])) if n_fluid else math.inf

@@ -63,6 +63,17 @@ def dshape_of(kid, q):
     return cubic_dshape(q)
 
 
+@njit(cache=True, inline="always")
+def dshape_over_r(kid, q, ih, inv_r):
+    """(df/dq) / r, what grad W = alpha_D h^-d h^-1 (df/dq) r_vec / r needs. For Wendland C2 it is
+    -5 (1 - q/2)_+^3 / h (df/dq = -5 q (1 - q/2)^3 and q / r = 1 / h), with no 1/r: the pair loops
+    then compute no 1/r at all."""
+    if kid == WENDLAND:
+        a = max(1.0 - 0.5 * q, 0.0)
+        return -5.0 * a * a * a * ih
+    return cubic_dshape(q) * inv_r
+
+
 @dataclass(frozen=True)
 class Kernel:
     """A kernel: its name, support radius (units of h), alpha_D per dimension (without h^-d), and its

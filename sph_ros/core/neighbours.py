@@ -39,6 +39,17 @@ class Grid:
         self.offsets = (offs @ strides).astype(np.int64)
 
 
+# Unsigned index arithmetic for the pair loops: with j unsigned (np.uint64(nbr[k])), row j of a flattened
+# (n, d) array starts at d * j, and its loads need no negative-index fix-up (Numba wraps signed indices).
+ONE, TWO, THREE = np.uint64(1), np.uint64(2), np.uint64(3)
+
+
+@njit(cache=True, inline="always")
+def rows_flat(a):
+    """A C-contiguous (n, d) array as a flat view of n * d entries: row j at d * j ... d * j + d - 1."""
+    return a.reshape(a.size)
+
+
 @njit(cache=True, inline="always")
 def cell_of(x, origin, inv_cell, shape, strides):
     """(the index of the grid cell holding point x, whether that cell is inside the padded grid's

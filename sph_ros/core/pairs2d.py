@@ -15,24 +15,30 @@ weight instead of a test, so it adds nothing.
 import math
 from types import SimpleNamespace
 
+import numpy as np
 from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
+from .eos import state
 from .kernel import by_name, shape_of
+from .neighbours import ONE, TWO, rows_flat
 from .terms import boundary_pair_factors, constants, fluid_pair_factors
 
 _CACHE = {}
 
 
 @njit(cache=True, inline="always")
-def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid,
-         diff, tens, xs, support2):
+def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid, diff, tens,
+         xs, support2):
     """Add every pair of fluid row i to i and to its neighbours: acc and xsph get the sums of eqs. 10 and
-    16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle."""
-    xi = pos[i, 0]
-    zi = pos[i, 1]
-    ui = vel[i, 0]
-    wi = vel[i, 1]
+    16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle.
+    x, v, acc, xsph are the (n, 2) arrays flattened (rows_flat); j is unsigned, so a load of particle
+    j's state needs neither Numba's negative-index fix-up nor a stride multiply."""
+    a = 2 * i
+    xi = x[a]
+    zi = x[a + 1]
+    ui = v[a]
+    wi = v[a + 1]
     rhoi = rho[i]
     hi = h[i]
     mi = mass[i]
@@ -45,34 +51,36 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
     sz = 0.0
     mu_i = 0.0
     for k in range(ptr[i], split[i]):
-        j = nbr[k]
-        dx = xi - pos[j, 0]
-        dz = zi - pos[j, 1]
-        du = ui - vel[j, 0]
-        dw = wi - vel[j, 1]
+        j = np.uint64(nbr[k])
+        b = TWO * j
+        dx = xi - x[b]
+        dz = zi - x[b + ONE]
+        du = ui - v[b]
+        dw = wi - v[b + ONE]
         mj = mi  # fluid particles share m and h
         f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dz * dz, du * dx + dw * dz, dz, rhoi, rho[j], pri,
                                                    prho2[j], ci, csound[j], hi, mi, prm, norm, 2, kid, diff, tens,
                                                    support2)
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         az -= mj * f * dz
-        acc[j, 0] += mi * f * dx
-        acc[j, 1] += mi * f * dz
+        acc[b] += mi * f * dx
+        acc[b + ONE] += mi * f * dz
         dr += mj * cv + di  # continuity, eq. 13 (v_ij . grad_i W = v_ji . grad_j W)
         drho[j] += mi * cv + dj
         if xs:  # XSPH, eq. 16
             sx -= mj * xw * du
             sz -= mj * xw * dw
-            xsph[j, 0] += mi * xw * du
-            xsph[j, 1] += mi * xw * dw
+            xsph[b] += mi * xw * du
+            xsph[b + ONE] += mi * xw * dw
         mu_i = max(mu_i, mu)
         mumax[j] = max(mumax[j], mu)
     for k in range(split[i], ptr[i + 1] - 1):
-        j = nbr[k]
-        dx = xi - pos[j, 0]
-        dz = zi - pos[j, 1]
+        j = np.uint64(nbr[k])
+        b = TWO * j
+        dx = xi - x[b]
+        dz = zi - x[b + ONE]
         mj = mass[j]
-        vdotr = (ui - vel[j, 0]) * dx + (wi - vel[j, 1]) * dz
+        vdotr = (ui - v[b]) * dx + (wi - v[b + ONE]) * dz
         f, cv, di, dj, mu = boundary_pair_factors(i, j, dx * dx + dz * dz, vdotr, dz, rhoi, hi, mi, mj, rho, h, prho2,
                                                   csound, prm, norm, 2, kid, diff, tens, support2)
         ax -= mj * f * dx
@@ -80,12 +88,12 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         dr += mj * cv + di
         drho[j] += mi * cv + dj  # the dynamic boundary's continuity, eq. 13
         mu_i = max(mu_i, mu)
-    acc[i, 0] += ax
-    acc[i, 1] += az
+    acc[a] += ax
+    acc[a + 1] += az
     drho[i] += dr
     if xs:
-        xsph[i, 0] += sx
-        xsph[i, 1] += sz
+        xsph[a] += sx
+        xsph[a + 1] += sz
     mumax[i] = max(mumax[i], mu_i)
 
 
@@ -104,12 +112,15 @@ def build(scheme):
     @njit(parallel=True, fastmath=True, cache=True)
     def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
               acc, drho, xsph, dtmin):
-        """acc, drho and the XSPH velocity of every fluid particle, drho of every boundary particle, and the
-        per-particle time-step bound dtmin; prm is a Params record (core/scheme.py)."""
+        """P/rho^2 and the sound speed of every active particle (eq. 14), then acc, drho and the XSPH velocity
+        of every fluid particle, drho of every boundary particle, and the per-particle time-step bound
+        dtmin; returns the smallest bound of a fluid particle. prm is a Params record (core/scheme.py)."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
-            return
+            return 0.0
+        x, v, af, sf = rows_flat(pos), rows_flat(vel), rows_flat(acc), rows_flat(xsph)
         eps, g = prm.eps_xsph, prm.g
         for i in prange(n_active):
+            prho2[i], csound[i] = state(rho[i], prm.rho0, prm.b, prm.gamma, prm.c0)
             acc[i, 0] = 0.0
             acc[i, 1] = 0.0
             xsph[i, 0] = 0.0
@@ -120,8 +131,9 @@ def build(scheme):
             for t in prange(bins.shape[1] - 1):
                 for sg in range(bins[colour, t], bins[colour, t + 1]):
                     for i in range(seg_lo[sg], seg_hi[sg]):
-                        _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph,
-                                 dtmin, norm, kid, diff, tens, xs, support2)
+                        _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, af, drho, sf, dtmin, norm,
+                             kid, diff, tens, xs, support2)
+        bound = math.inf
         for i in prange(n_fluid):
             hi = h[i]
             acc[i, 1] -= g
@@ -130,7 +142,8 @@ def build(scheme):
             amag = math.sqrt(acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1])
             dtf = math.sqrt(hi / amag) if amag > 0.0 else 1e30
             dtmin[i] = min(dtf, hi / (csound[i] + dtmin[i]))  # force and CFL-viscous criteria (Monaghan 1992)
-
+            bound = min(bound, dtmin[i])
+        return bound
 
     @njit(parallel=True, fastmath=True, cache=True)
     def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, nbr, num, den):

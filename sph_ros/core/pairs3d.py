@@ -16,26 +16,31 @@ weight instead of a test, so it adds nothing.
 import math
 from types import SimpleNamespace
 
+import numpy as np
 from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
+from .eos import state
 from .kernel import by_name, shape_of
+from .neighbours import ONE, THREE, TWO, rows_flat
 from .terms import boundary_pair_factors, constants, fluid_pair_factors
 
 _CACHE = {}
 
 
 @njit(cache=True, inline="always")
-def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid,
-         diff, tens, xs, support2):
+def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid, diff, tens,
+         xs, support2):
     """Add every pair of fluid row i to i and to its neighbours: acc and xsph get the sums of eqs. 10 and
-    16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle."""
-    xi = pos[i, 0]
-    yi = pos[i, 1]
-    zi = pos[i, 2]
-    ui = vel[i, 0]
-    vi = vel[i, 1]
-    wi = vel[i, 2]
+    16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle.
+    x, v, acc, xsph are the (n, 3) arrays flattened and j is unsigned, as in pairs2d."""
+    a = 3 * i
+    xi = x[a]
+    yi = x[a + 1]
+    zi = x[a + 2]
+    ui = v[a]
+    vi = v[a + 1]
+    wi = v[a + 2]
     rhoi = rho[i]
     hi = h[i]
     mi = mass[i]
@@ -50,13 +55,14 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
     sz = 0.0
     mu_i = 0.0
     for k in range(ptr[i], split[i]):
-        j = nbr[k]
-        dx = xi - pos[j, 0]
-        dy = yi - pos[j, 1]
-        dz = zi - pos[j, 2]
-        du = ui - vel[j, 0]
-        dv = vi - vel[j, 1]
-        dw = wi - vel[j, 2]
+        j = np.uint64(nbr[k])
+        b = THREE * j
+        dx = xi - x[b]
+        dy = yi - x[b + ONE]
+        dz = zi - x[b + TWO]
+        du = ui - v[b]
+        dv = vi - v[b + ONE]
+        dw = wi - v[b + TWO]
         mj = mi  # fluid particles share m and h
         f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dy * dy + dz * dz, du * dx + dv * dy + dw * dz, dz, rhoi,
                                                    rho[j], pri, prho2[j], ci, csound[j], hi, mi, prm, norm, 3,
@@ -64,27 +70,28 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         ay -= mj * f * dy
         az -= mj * f * dz
-        acc[j, 0] += mi * f * dx
-        acc[j, 1] += mi * f * dy
-        acc[j, 2] += mi * f * dz
+        acc[b] += mi * f * dx
+        acc[b + ONE] += mi * f * dy
+        acc[b + TWO] += mi * f * dz
         dr += mj * cv + di  # continuity, eq. 13 (v_ij . grad_i W = v_ji . grad_j W)
         drho[j] += mi * cv + dj
         if xs:  # XSPH, eq. 16
             sx -= mj * xw * du
             sy -= mj * xw * dv
             sz -= mj * xw * dw
-            xsph[j, 0] += mi * xw * du
-            xsph[j, 1] += mi * xw * dv
-            xsph[j, 2] += mi * xw * dw
+            xsph[b] += mi * xw * du
+            xsph[b + ONE] += mi * xw * dv
+            xsph[b + TWO] += mi * xw * dw
         mu_i = max(mu_i, mu)
         mumax[j] = max(mumax[j], mu)
     for k in range(split[i], ptr[i + 1] - 1):
-        j = nbr[k]
-        dx = xi - pos[j, 0]
-        dy = yi - pos[j, 1]
-        dz = zi - pos[j, 2]
+        j = np.uint64(nbr[k])
+        b = THREE * j
+        dx = xi - x[b]
+        dy = yi - x[b + ONE]
+        dz = zi - x[b + TWO]
         mj = mass[j]
-        vdotr = (ui - vel[j, 0]) * dx + (vi - vel[j, 1]) * dy + (wi - vel[j, 2]) * dz
+        vdotr = (ui - v[b]) * dx + (vi - v[b + ONE]) * dy + (wi - v[b + TWO]) * dz
         f, cv, di, dj, mu = boundary_pair_factors(i, j, dx * dx + dy * dy + dz * dz, vdotr, dz, rhoi, hi, mi, mj, rho,
                                                   h, prho2, csound, prm, norm, 3, kid, diff, tens, support2)
         ax -= mj * f * dx
@@ -93,14 +100,14 @@ def _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, dr
         dr += mj * cv + di
         drho[j] += mi * cv + dj  # the dynamic boundary's continuity, eq. 13
         mu_i = max(mu_i, mu)
-    acc[i, 0] += ax
-    acc[i, 1] += ay
-    acc[i, 2] += az
+    acc[a] += ax
+    acc[a + 1] += ay
+    acc[a + 2] += az
     drho[i] += dr
     if xs:
-        xsph[i, 0] += sx
-        xsph[i, 1] += sy
-        xsph[i, 2] += sz
+        xsph[a] += sx
+        xsph[a + 1] += sy
+        xsph[a + 2] += sz
     mumax[i] = max(mumax[i], mu_i)
 
 
@@ -119,12 +126,15 @@ def build(scheme):
     @njit(parallel=True, fastmath=True, cache=True)
     def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
               acc, drho, xsph, dtmin):
-        """acc, drho and the XSPH velocity of every fluid particle, drho of every boundary particle, and the
-        per-particle time-step bound dtmin; prm is a Params record (core/scheme.py)."""
+        """P/rho^2 and the sound speed of every active particle (eq. 14), then acc, drho and the XSPH velocity
+        of every fluid particle, drho of every boundary particle, and the per-particle time-step bound
+        dtmin; returns the smallest bound of a fluid particle. prm is a Params record (core/scheme.py)."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
-            return
+            return 0.0
+        x, v, af, sf = rows_flat(pos), rows_flat(vel), rows_flat(acc), rows_flat(xsph)
         eps, g = prm.eps_xsph, prm.g
         for i in prange(n_active):
+            prho2[i], csound[i] = state(rho[i], prm.rho0, prm.b, prm.gamma, prm.c0)
             for d in range(3):
                 acc[i, d] = 0.0
                 xsph[i, d] = 0.0
@@ -134,8 +144,9 @@ def build(scheme):
             for t in prange(bins.shape[1] - 1):
                 for sg in range(bins[colour, t], bins[colour, t + 1]):
                     for i in range(seg_lo[sg], seg_hi[sg]):
-                        _row(i, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph,
-                                 dtmin, norm, kid, diff, tens, xs, support2)
+                        _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, af, drho, sf, dtmin, norm,
+                             kid, diff, tens, xs, support2)
+        bound = math.inf
         for i in prange(n_fluid):
             hi = h[i]
             acc[i, 2] -= g
@@ -144,6 +155,8 @@ def build(scheme):
             amag = math.sqrt(acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1] + acc[i, 2] * acc[i, 2])
             dtf = math.sqrt(hi / amag) if amag > 0.0 else 1e30
             dtmin[i] = min(dtf, hi / (csound[i] + dtmin[i]))  # force and CFL-viscous criteria (Monaghan 1992)
+            bound = min(bound, dtmin[i])
+        return bound
 
 
     @njit(parallel=True, fastmath=True, cache=True)

@@ -155,9 +155,8 @@ class Solver:
         self.integrator = INTEGRATORS[self.setup.integrator](self)
         self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
         self.near = np.zeros(self.grid.ncells, np.uint8)  # per cell: may hold a particle inside a solid
+        self.bound = math.inf  # the time-step bound of the last rates (before the CFL factor)
         self._rebuild()
-        itg.eos_pass(self.n_active, self.p.rho, self.setup.rho0, self.setup.b, self.setup.gamma, self.setup.c0,
-                     self.prho2, self.csound)
         self.integrator.start(self)
 
     @property
@@ -190,13 +189,12 @@ class Solver:
             self._rebuild()
 
     def _rates(self):
-        s, p, nl = self.setup, self.p, self.nl
+        p, nl = self.p, self.nl
         if self.ghost:
             self._boundary_values()
-        itg.eos_pass(self.n_active, p.rho, s.rho0, s.b, s.gamma, s.c0, self.prho2, self.csound)
-        self.pairs.rates(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.vel, p.rho, p.mass, p.h,
-                         self.prho2, self.csound, nl.ptr, nl.split, nl.nbr, self.prm, self.acc, self.drho, self.xsph,
-                         self.dtmin)
+        self.bound = self.pairs.rates(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.vel, p.rho,
+                                      p.mass, p.h, self.prho2, self.csound, nl.ptr, nl.split, nl.nbr, self.prm,
+                                      self.acc, self.drho, self.xsph, self.dtmin)
         if self.ghost:  # mDBC: the densities of boundary particles with a wet ghost come from it
             nb = slice(self.n_fluid, self.n_active)
             self.drho[nb][np.isfinite(self.face_rho[nb])] = 0.0
@@ -216,8 +214,8 @@ class Solver:
         return out
 
     def time_step_bound(self):
-        """CFL number times the smallest force / viscous bound of the last rates (Monaghan 1992)."""
-        return itg.min_dt(self.dtmin, self.n_fluid)
+        """The smallest force / viscous bound of the last rates (Monaghan 1992), before the CFL factor."""
+        return self.bound
 
     def _choose_dt(self, bound=None):
         """The scene's fixed dt, or CFL times the bound of the last rates; a BlowUp if it is not usable."""
