@@ -1,24 +1,22 @@
-"""The guard's cell filter (core/penetration.py near_cells): a fluid particle is tested against the solids
-only if its cell, from the last sort, is near one. The filter must never drop a particle that is inside
-a solid, even after it and a piston have moved up to half the neighbour skin since that sort."""
+"""The guard's cell filter (core/penetration.py near_cells): a fluid particle is tested only against the
+solids near its cell, from the last sort. The filter must never drop a solid a particle is inside, even
+after it and a piston have moved up to half the neighbour skin since that sort."""
 import numpy as np
 
 from sph_ros.core.neighbours import Grid
-from sph_ros.core.penetration import near_cells
+from sph_ros.core.penetration import near_cells, solid_bit
 from sph_ros.paths import config_dir
 from sph_ros.scene import load_scene
 from sph_ros.scene.geometry import build_setup
 
 
 def _inside(sol, disp, x):
-    """Whether each point of x is inside some solid: c_k + n_k,x X - n_k . x > 0 on all its planes."""
+    """Whether each point of x is inside each solid (points x solids): c_k + n_k,x X - n_k . x > 0 on all
+    its planes."""
     e = sol.offset[None, :] - x @ sol.normal.T
     moving = sol.body >= 0
     e[:, moving] += sol.normal[moving, 0] * disp[sol.body[moving]]
-    out = np.zeros(len(x), bool)
-    for s in range(len(sol.ptr) - 1):
-        out |= (e[:, sol.ptr[s]:sol.ptr[s + 1]] > 0.0).all(axis=1)
-    return out
+    return np.stack([(e[:, sol.ptr[s]:sol.ptr[s + 1]] > 0.0).all(axis=1) for s in range(len(sol.ptr) - 1)], axis=1)
 
 
 def _cells(grid, x):
@@ -35,7 +33,7 @@ def test_no_particle_inside_a_solid_is_filtered_out():
     grid = Grid(setup.domain_lo, setup.domain_hi, cell)
     rng = np.random.default_rng(3)
     disp = np.array([0.05])
-    near = np.zeros(grid.ncells, np.uint8)
+    near = np.zeros(grid.ncells, np.uint64)
     x = rng.uniform(setup.domain_lo, setup.domain_hi, size=(200_000, 2))
     start = np.zeros(grid.ncells + 1, np.int64)  # fluid cell starts, as the sort leaves them
     start[1:] = np.cumsum(np.bincount(_cells(grid, x), minlength=grid.ncells))
@@ -46,6 +44,9 @@ def test_no_particle_inside_a_solid_is_filtered_out():
     later = x + step  # where each point may be by the next sort
     moved = disp + rng.uniform(-0.5 * skin, 0.5 * skin)  # and the piston
     inside = _inside(sol, moved, later)
-    assert inside.sum() > 1000  # the sample reaches into every kind of solid
-    assert near[_cells(grid, x[inside])].all()
-    assert near.mean() < 0.9  # and the filter leaves cells out
+    cells = _cells(grid, x)
+    for s in range(inside.shape[1]):
+        assert inside[:, s].sum() > 100, sol.names[s]  # the sample reaches into every solid
+        assert (near[cells[inside[:, s]]] & solid_bit(s)).all(), sol.names[s]
+    assert (near != 0).mean() < 0.9  # and the filter leaves cells out
+    assert np.mean([bin(int(m)).count("1") for m in near[near != 0]]) < 2  # and most solids of a near cell

@@ -1,9 +1,12 @@
-"""Per-particle updates: the position updates of the three integrators
-(core/stepping.py), imposed boundary motion, and the guards run after every step. Dimension-generic;
-O(N), parallel, no allocation."""
+"""Per-particle updates: the position updates of the three integrators (core/stepping.py), each with
+the imposed motion of the pistons and the largest displacement since the neighbour build in the same
+pass, and the guards run after every step. Dimension-generic; O(N), parallel, no allocation."""
 import math
 
 from numba import njit, prange
+
+from .particles import PISTON
+from .penetration import solid_bit
 
 OK = 0
 NON_FINITE = 1
@@ -13,13 +16,41 @@ DENSITY_BAND = 2
 CHUNKS = 64  # row blocks of the parallel passes that also reduce a maximum (one slot per block)
 
 
+@njit(cache=True, inline="always")
+def _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built):
+    """A piston particle's imposed motion, x = x0 + X(t) and u = U(t) along x; returns its squared
+    displacement since the neighbour build (0 for the other boundary particles, which stay put)."""
+    if kind[i] != PISTON:
+        return 0.0
+    k = body[i]
+    pos[i, 0] = pos0[i, 0] + disp[k]
+    vel[i, 0] = speed[k]
+    d2 = 0.0
+    for d in range(pos.shape[1]):
+        e = pos[i, d] - pos_built[i, d]
+        d2 += e * e
+    return d2
+
+
+@njit(cache=True, inline="always")
+def _largest(bounds):
+    """The largest displacement since the build, from the per-block squared maxima."""
+    m = 0.0
+    for c in range(bounds.shape[0]):
+        m = max(m, bounds[c])
+    return math.sqrt(m)
+
+
 @njit(parallel=True, cache=True)
-def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, vel, rho, pos_built, bounds, save):
+def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, vel, rho, pos_built, bounds, save,
+            kind, body, pos0, disp, speed):
     """x = x^n + dt V, v = v^n + dt a, rho = rho^n + dt D: the predictor with dt/2 and, with the
     mid-step rates and the full dt, the corrector x^{n+1} = 2 x^{n+1/2} - x^n (Monaghan 1989).
 
-    save=True (predictor) first stores the state at t^n into pos_n, vel_n, rho_n. bounds[c] gets, per
-    block of rows, the largest squared fluid displacement since the neighbour list was built.
+    save=True (predictor) first stores the state at t^n into pos_n, vel_n, rho_n. The pistons move to
+    the drives' state disp, speed (their mid-step state for the predictor). bounds[c] gets, per block
+    of rows, the largest squared displacement since the neighbour list was built; returns the largest
+    displacement.
     """
     dim = pos.shape[1]
     nc = bounds.shape[0]
@@ -44,16 +75,20 @@ def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, ve
             if save:
                 rho_n[i] = rho[i]
             rho[i] = rho_n[i] + dt * drho[i]
+            if i >= n_fluid:
+                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
+    return _largest(bounds)
 
 
 @njit(parallel=True, cache=True)
-def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, xsph, acc, drho, pos_built, bounds):
+def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, xsph, acc, drho, pos_built, bounds,
+                   kind, body, pos0, disp, speed):
     """Verlet step of Monaghan (1994), as in DualSPHysics, from the rates at t^n:
     x^{n+1} = x^n + dt V^n + dt^2/2 a^n, v^{n+1} = v^{n-1} + 2 dt a^n, rho^{n+1} = rho^{n-1} + 2 dt D^n;
     with euler=True (every N-th step, which decouples the odd and even steps) v^{n+1} = v^n + dt a^n and
     rho^{n+1} = rho^n + dt D^n. vel_m1, rho_m1 hold the state at t^{n-1} and are given the one at t^n.
-    bounds as in advance."""
+    Pistons, bounds and the return value as in advance."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -79,15 +114,20 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
             base = r if euler else rho_m1[i]
             rho_m1[i] = r
             rho[i] = base + two * dt * drho[i]
+            if i >= n_fluid:
+                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
+    return _largest(bounds)
 
 
 @njit(parallel=True, cache=True)
-def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, acc, drho, pos_built, bounds):
+def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, acc, drho, pos_built, bounds, kind, body,
+                     pos0, disp, speed):
     """First half of the position-Verlet step (drift): saves v^n, rho^n into vel_n, rho_n; then
     x^{n+1/2} = x^n + dt/2 (v^n + XSPH correction), and the state the mid-step rates are evaluated
     with: v* = v^n + dt/2 a, rho^{n+1/2} = rho^n + dt/2 D from the last rates (an O(dt^2) estimate,
-    which keeps the step second order). bounds as in advance."""
+    which keeps the step second order). The pistons move to their mid-step state; bounds and the return
+    value as in advance."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -110,17 +150,21 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, a
         for i in range(lo, hi):
             rho_n[i] = rho[i]
             rho[i] = rho[i] + half * drho[i]
+            if i >= n_fluid:
+                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
+    return _largest(bounds)
 
 
 @njit(parallel=True, cache=True)
 def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, xsph, acc, drho, pos_built,
-                          bounds):
+                          bounds, kind, body, pos0, disp, speed):
     """Second half of the position-Verlet step, from the rates at t^{n+1/2}: v^{n+1} = v^n + dt a,
     rho^{n+1} = rho^n + dt D, x^{n+1} = x^{n+1/2} + dt/2 v^{n+1} + dt/2 (2 k - k_old), with k the XSPH
     correction now (XSPH velocity minus the velocity it was evaluated with) and k_old the one the first
     drift used: x^{n+1} - x^n then holds dt k, the correction at the half step (midpoint rule; with
-    k_old alone the step would be first order). corr keeps k for the next drift."""
+    k_old alone the step would be first order). corr keeps k for the next drift. Pistons, bounds and the
+    return value as in advance."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -143,38 +187,10 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, co
             d2max = max(d2max, d2)
         for i in range(lo, hi):
             rho[i] = rho_n[i] + dt * drho[i]
+            if i >= n_fluid:
+                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
-
-
-@njit(parallel=True, cache=True)
-def move_pistons(n_fluid, n_active, kind, body, pos0, disp, speed, pos, vel):
-    """Impose the wavemaker motion on piston particles: x = x0 + X(t), u = U(t) along x."""
-    for i in prange(n_fluid, n_active):
-        if kind[i] == 2:
-            pos[i, 0] = pos0[i, 0] + disp[body[i]]
-            vel[i, 0] = speed[body[i]]
-
-
-@njit(parallel=True, cache=True)
-def displacement_bound(lo, hi, pos, pos_built, bounds):
-    """Largest displacement of rows lo..hi since the neighbour list was built (blocks as in advance)."""
-    dim = pos.shape[1]
-    nc = bounds.shape[0]
-    size = (hi - lo + nc - 1) // nc
-    for c in prange(nc):
-        a = lo + c * size
-        d2max = 0.0
-        for i in range(a, min(a + size, hi)):
-            d2 = 0.0
-            for d in range(dim):
-                e = pos[i, d] - pos_built[i, d]
-                d2 += e * e
-            d2max = max(d2max, d2)
-        bounds[c] = d2max
-    m = 0.0
-    for c in range(nc):
-        m = max(m, bounds[c])
-    return math.sqrt(m)
+    return _largest(bounds)
 
 
 GUARD_SLOTS = 6  # per row block of guard's scratch: code, index, removed, crossings, last crossing and its solid
@@ -185,8 +201,9 @@ def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s
           disp, keys, near, crossed, by_solid, scratch):
     """Check every active particle. Fluid particles outside [lo, hi] are marked removed (kind -1); a fluid
     particle inside a solid region (core/penetration.py) is marked in crossed[pid] and counted in by_solid,
-    once per particle; only particles whose cell (keys, from the last sort) is near a solid (near) are
-    tested. Runs in parallel over row blocks; scratch is (CHUNKS, GUARD_SLOTS + solids) int64.
+    once per particle; a particle is tested only against the solids near its cell (keys, from the last
+    sort; near, the cells' masks of core/penetration.py). Runs in parallel over row blocks; scratch is
+    (CHUNKS, GUARD_SLOTS + solids) int64. A block stops its fluid checks at its first bad particle.
 
     Returns (code, particle index, number removed, particles newly found past a boundary face, index and
     solid of the last of them): code NON_FINITE for a non-finite position, velocity or density,
@@ -202,30 +219,34 @@ def guard(n_fluid, n_active, pos, vel, rho, kind, pid, lo, hi, rho_lo, rho_hi, s
         out[1] = -1
         out[4] = -1
         out[5] = -1
-        for i in range(c * size, min((c + 1) * size, n_active)):
+        a = c * size
+        b = min(a + size, n_active)
+        first = b  # the block's first particle with a non-finite or out-of-band state
+        for i in range(a, b):  # branch-free: NaN fails every comparison, and inf fails x - x == 0
             r = rho[i]
-            bad = not math.isfinite(r)
+            ok = (r >= rho_lo) & (r <= rho_hi)
             for d in range(dim):
-                bad |= not (math.isfinite(pos[i, d]) and math.isfinite(vel[i, d]))
-            if bad:
-                out[0], out[1] = NON_FINITE, i
-                break
-            if r < rho_lo or r > rho_hi:
-                out[0], out[1] = DENSITY_BAND, i
-                break
-            if i >= n_fluid:
-                continue
+                ok &= (pos[i, d] - pos[i, d] == 0.0) & (vel[i, d] - vel[i, d] == 0.0)
+            first = min(first, b if ok else i)
+        if first < b:
+            finite = math.isfinite(rho[first])
+            for d in range(dim):
+                finite &= math.isfinite(pos[first, d]) & math.isfinite(vel[first, d])
+            out[0], out[1] = (DENSITY_BAND if finite else NON_FINITE), first
+        for i in range(a, min(first, n_fluid)):
             outside = False
             for d in range(dim):
-                if pos[i, d] < lo[d] or pos[i, d] > hi[d]:
-                    outside = True
+                outside |= (pos[i, d] < lo[d]) | (pos[i, d] > hi[d])
             if outside:
                 kind[i] = -1
                 out[2] += 1
                 continue
-            if crossed[pid[i]] or near[keys[i]] == 0:
+            mask = near[keys[i]]
+            if mask == 0 or crossed[pid[i]]:
                 continue
             for s in range(n_solids):
+                if mask & solid_bit(s) == 0:
+                    continue
                 inside = True
                 for k in range(s_ptr[s], s_ptr[s + 1]):
                     e = s_offset[k]

@@ -4,14 +4,23 @@ Each solid (a tank wall, a slope, a structure, a piston) is a convex set of half
 is inside it, deeper than the solid's tolerance, when c_k - n_k . x > 0 for every plane k of that
 solid (n_k: unit normal pointing out of the solid). A piston's planes move with its displacement X
 along x: c_k + n_k,x X. Testing a particle costs a few multiply-adds per solid, and the first plane
-it lies outside of ends the test. Only particles in cells near some solid are tested (`near_cells`,
-refreshed with the neighbour list): on the default scene the test of every particle against every
-solid was a tenth of a step.
+it lies outside of ends the test. Only particles in cells near some solid are tested, and only against
+the solids near their cell (`near_cells`, refreshed with the neighbour list): on the default scene the
+test of every particle against every solid was a tenth of a step.
 """
 from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+
+ONE_BIT = np.uint64(1)
+LAST_BIT = 63  # solids from the 64th on share the last bit of a cell's mask
+
+
+@njit(cache=True, inline="always")
+def solid_bit(s):
+    """The bit of solid s in a cell's mask of near solids."""
+    return ONE_BIT << np.uint64(min(s, LAST_BIT))
 
 
 class SolidRegions(NamedTuple):
@@ -41,11 +50,11 @@ class SolidRegions(NamedTuple):
 
 @njit(cache=True)
 def near_cells(normal, offset, body, ptr, disp, origin, cell, strides, margin, start, near):
-    """near[c] = 1 for every grid cell holding fluid (start[c] < start[c + 1], the sorted fluid's cell
-    starts) whose box may come within margin of a solid, else 0. A box is far from a solid when one of
-    its planes has the whole box at least margin outside it: c_k + margin - min over the box of
-    n_k . x <= 0 (a test that may keep a far cell, never drops a near one). Cells without fluid are
-    skipped: a fluid particle's cell is the one it was sorted into."""
+    """near[c] (uint64) gets, for every grid cell holding fluid (start[c] < start[c + 1], the sorted fluid's
+    cell starts), the bit (solid_bit) of every solid its box may come within margin of; 0 for the other
+    cells. A box is far from a solid when one of its planes has the whole box at least margin outside
+    it: c_k + margin - min over the box of n_k . x <= 0 (a test that may keep a far solid, never drops a
+    near one). Cells without fluid are skipped: a fluid particle's cell is the one it was sorted into."""
     dim = origin.shape[0]
     lo = np.empty(dim)  # the cell's lower corner
     near[:] = 0
@@ -69,5 +78,4 @@ def near_cells(normal, offset, body, ptr, disp, origin, cell, strides, margin, s
                     inside = False
                     break
             if inside:
-                near[c] = 1
-                break
+                near[c] |= solid_bit(s)

@@ -140,6 +140,8 @@ class Solver:
         nb = max(len(self.setup.drives), 1)
         self.disp = np.zeros(nb)
         self.speed = np.zeros(nb)
+        self.disp_half = np.zeros(nb)  # the drives' state at the middle of the step being taken
+        self.speed_half = np.zeros(nb)
         for d in self.setup.drives:
             d.reset()
         self.t = 0.0
@@ -154,7 +156,7 @@ class Solver:
         self.guard_scratch = np.zeros((itg.CHUNKS, itg.GUARD_SLOTS + len(self.penetrations_by)), np.int64)
         self.integrator = INTEGRATORS[self.setup.integrator](self)
         self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
-        self.near = np.zeros(self.grid.ncells, np.uint8)  # per cell: may hold a particle inside a solid
+        self.near = np.zeros(self.grid.ncells, np.uint64)  # per cell: the solids a particle there may be inside
         self.bound = math.inf  # the time-step bound of the last rates (before the CFL factor)
         self._rebuild()
         self.integrator.start(self)
@@ -176,14 +178,10 @@ class Solver:
                    self.nl.start, self.near)
         self.moved = 0.0
 
-    def _keep_list_valid(self):
-        """After a position update: rebuild once some particle has moved half the skin since the last
-        build, so that every pair within the kernel's support of each other is listed wherever the rates
-        are next evaluated."""
-        moved = math.sqrt(self.bounds.max())
-        if self.setup.drives:
-            moved = max(moved, itg.displacement_bound(self.n_fluid, self.n_active, self.p.pos, self.nl.pos_built,
-                                                      self.bounds))
+    def _keep_list_valid(self, moved):
+        """After a position update that moved some particle by `moved` since the last build: rebuild once
+        that is half the skin, so that every pair within the kernel's support of each other is listed
+        wherever the rates are next evaluated."""
         self.moved = moved
         if moved >= 0.5 * self.skin:
             self._rebuild()
@@ -227,14 +225,20 @@ class Solver:
         return dt
 
     def _advance_drives(self, dt):
-        """Every wavemaker to t + dt: self.disp, self.speed."""
+        """Every wavemaker to t + dt: self.disp, self.speed, and the mid-step state disp_half, speed_half."""
         for k, drive in enumerate(self.setup.drives):
-            self.disp[k], self.speed[k] = drive.advance(self.t + dt, dt)
+            x, u = drive.advance(self.t + dt, dt)
+            self.disp_half[k] = 0.5 * (self.disp[k] + x)
+            self.speed_half[k] = 0.5 * (self.speed[k] + u)
+            self.disp[k], self.speed[k] = x, u
 
-    def _move_pistons(self, disp, speed):
-        if self.setup.drives:
-            itg.move_pistons(self.n_fluid, self.n_active, self.p.kind, self.p.body, self.p.pos0, disp, speed,
-                             self.p.pos, self.p.vel)
+    def pistons(self, half=False):
+        """What the position updates need to impose the pistons' motion: (kind, body, pos0, X, U), with the
+        drives' state at the end of the step, or at its middle (half)."""
+        p = self.p
+        if half:
+            return p.kind, p.body, p.pos0, self.disp_half, self.speed_half
+        return p.kind, p.body, p.pos0, self.disp, self.speed
 
     def step(self):
         """Advance one time step with the scene's integrator."""

@@ -40,18 +40,15 @@ class PredictorCorrector:
         p = s.p
         s._rates()
         dt = s._choose_dt()
-        d0, u0 = s.disp.copy(), s.speed.copy()
         s._advance_drives(dt)
         nf, na = s.n_fluid, s.n_active
-        itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc, s.drho,
-                    p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, True)  # predictor; saves t^n
-        s._move_pistons(0.5 * (d0 + s.disp), 0.5 * (u0 + s.speed))
-        s._keep_list_valid()
+        s._keep_list_valid(itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc, s.drho,
+                                       p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, True,
+                                       *s.pistons(half=True)))  # predictor; saves t^n
         s._rates()
-        itg.advance(s.n_fluid, s.n_active, dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc, s.drho,
-                    p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, False)  # corrector
-        s._move_pistons(s.disp, s.speed)
-        s._keep_list_valid()
+        s._keep_list_valid(itg.advance(s.n_fluid, s.n_active, dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc,
+                                       s.drho, p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, False,
+                                       *s.pistons()))  # corrector
         return dt
 
 
@@ -78,10 +75,9 @@ class Verlet:
         dt = s._choose_dt()
         s._advance_drives(dt)
         euler = s.steps % self.every == 0
-        itg.verlet_advance(s.n_fluid, s.n_active, dt, euler, p.pos, p.vel, p.rho, self.vel_m1, self.rho_m1, s.xsph,
-                           s.acc, s.drho, s.nl.pos_built, s.bounds)
-        s._move_pistons(s.disp, s.speed)
-        s._keep_list_valid()
+        s._keep_list_valid(itg.verlet_advance(s.n_fluid, s.n_active, dt, euler, p.pos, p.vel, p.rho, self.vel_m1,
+                                              self.rho_m1, s.xsph, s.acc, s.drho, s.nl.pos_built, s.bounds,
+                                              *s.pistons()))
         return dt
 
 
@@ -110,18 +106,15 @@ class Symplectic:
     def step(self, s):
         p = s.p
         dt = s._choose_dt(self.bound)
-        d0, u0 = s.disp.copy(), s.speed.copy()
         s._advance_drives(dt)
-        itg.symplectic_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n, self.rho_n, self.corr,
-                             s.acc, s.drho, s.nl.pos_built, s.bounds)
-        s._move_pistons(0.5 * (d0 + s.disp), 0.5 * (u0 + s.speed))
-        s._keep_list_valid()
+        s._keep_list_valid(itg.symplectic_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
+                                                self.rho_n, self.corr, s.acc, s.drho, s.nl.pos_built, s.bounds,
+                                                *s.pistons(half=True)))
         s._rates()
         self.bound = s.time_step_bound()
-        itg.symplectic_kick_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n, self.rho_n, self.corr,
-                                  s.xsph, s.acc, s.drho, s.nl.pos_built, s.bounds)
-        s._move_pistons(s.disp, s.speed)
-        s._keep_list_valid()
+        s._keep_list_valid(itg.symplectic_kick_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
+                                                     self.rho_n, self.corr, s.xsph, s.acc, s.drho, s.nl.pos_built,
+                                                     s.bounds, *s.pistons()))
         return dt
 
 
