@@ -15,7 +15,17 @@ itself, rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes
 the water: DualSPHysics does the same), and the face the value at the face point x_b + d_b n_b, which
 is what the force on a solid is computed from. Optionally the velocity is extrapolated too: no-slip
 v_b = 2 v_wall - v_g, free-slip v_b = v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion
-in v_wall. Compiled per kernel, as the pair loops; parallel over blocks of boundary particles.
+in v_wall.
+
+The pass is compiled per kernel and dimension (constants of the code, as in the pair loops). Fluid
+particles share m and h (the solver asserts it): m cancels from the system, the kernel's factors
+alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
+pair, and one division per pair gives both 1/rho_j and 1/r. With every neighbour rebuild (`rebuild`)
+each boundary row's ghost cell is found once, with -1 where no fluid is in its cells (the ghost stays
+dry until the next rebuild: the cells are support + skin wide and nothing moves more than half the
+skin in between), and the rows are cut into BLOCKS runs of about equal work (fluid candidates in the
+ghost's cells), which the threads share: the boundary rows are sorted by cell, so equal-sized runs
+left one thread with the wet walls and the other with the dry ones.
 """
 import math
 
@@ -25,8 +35,10 @@ from numba import njit, prange
 from .digest import SOURCES_DIGEST
 from .kernel import dshape_of, shape_of
 from .neighbours import cell_of
+from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
+BLOCKS = 64  # runs of boundary rows of about equal work, shared between the threads
 _CACHE = {}
 
 
@@ -63,99 +75,209 @@ def _solve(a, b, n):
     return True
 
 
-def build(kernel):
-    """ghost_values compiled for one kernel (its id, norms and support are constants of the closure)."""
-    if kernel.name in _CACHE:
-        return _CACHE[kernel.name]
-    kid, norms, support2 = kernel.kid, kernel.norms, kernel.support * kernel.support
+
+def _compile(kernel, dim):
+    """(ghost_cells, ghost_values) for one kernel and dimension, compiled once per process."""
+    key = (kernel.name, dim)
+    if key in _CACHE:
+        return _CACHE[key]
+    kid, norm, support = kernel.kid, kernel.norm(dim), kernel.support
+    three = dim == 3
+    nd = dim + 1
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
+    @njit(cache=True)
+    def ghost_cells(n_fluid, n_active, pos, normal, depth, start, origin, inv_cell, shape, strides, offsets, cells,
+                    work):
+        """cells[b - n_fluid]: the grid cell of boundary row b's ghost node, -1 where the cells around it
+        hold no fluid or it lies at the grid's edge (dry); work[b - n_fluid]: what its pass scans, the
+        fluid candidates plus one per cell (1 for a dry row)."""
+        if digest == 0:  # never: keeps the sources' digest in this closure's cache key
+            return
+        xg = np.empty(dim)
+        for b in range(n_fluid, n_active):
+            for d in range(dim):
+                xg[d] = pos[b, d] + 2.0 * depth[b] * normal[b, d]
+            c0, inside = cell_of(xg, origin, inv_cell, shape, strides)
+            cand = 0
+            if inside:
+                for o in offsets:
+                    cand += start[c0 + o + 1] - start[c0 + o]
+            cells[b - n_fluid] = c0 if cand > 0 else -1
+            work[b - n_fluid] = cand + offsets.shape[0] if cand > 0 else 1
+
     @njit(parallel=True, fastmath=True, cache=True)
-    def ghost_values(n_fluid, n_active, pos, vel, rho, mass, h, normal, depth, kind, body, speed, start, origin,
-                     inv_cell, shape, strides, offsets, rho0, velocity_mode, dry_share, face_rho):
+    def ghost_values(n_fluid, bounds, cells, pos, vel, rho, mass, h, normal, depth, kind, body, speed, start, offsets,
+                     rho0, velocity_mode, dry_share, face_rho):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
         and the particle keeps its dynamic-boundary density (continuity, as DBC), so the corners and the
         covered faces where no water reaches the ghost still push back. The wall velocity is the
-        piston's speed along x for piston particles (kind 2), else zero."""
+        piston's speed along x for piston particles, else zero."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
-        dim = pos.shape[1]
-        nd = dim + 1
-        nb = n_active - n_fluid
-        blocks = 64
-        size = (nb + blocks - 1) // blocks
-        for blk in prange(blocks):
-            a = np.empty((4, 4))
-            r = np.empty(4)
-            xg = np.empty(3)
-            e = np.empty(3)
-            vg = np.empty(3)
-            vw = np.empty(3)
-            for b in range(n_fluid + blk * size, min(n_fluid + (blk + 1) * size, n_active)):
-                a[:, :] = 0.0
-                r[:] = 0.0
-                vg[:] = 0.0
-                vw[:] = 0.0
-                if kind[b] == 2:
-                    vw[0] = speed[body[b]]
-                for d in range(dim):
-                    xg[d] = pos[b, d] + 2.0 * depth[b] * normal[b, d]
-                c0, inside = cell_of(xg, origin, inv_cell, shape, strides)
-                if inside:
-                    for o in offsets:
-                        cc = c0 + o
-                        for j in range(start[cc], start[cc + 1]):
-                            hj = h[j]
-                            q2 = 0.0
-                            for d in range(dim):
-                                e[d] = pos[j, d] - xg[d]
-                                q2 += e[d] * e[d]
-                            if q2 >= support2 * hj * hj:
-                                continue
-                            dist = math.sqrt(q2)
-                            ih = 1.0 / hj
-                            ihd = ih ** dim
-                            wv = norms[dim - 1] * ihd * shape_of(kid, dist * ih)
-                            # grad of W_gj with respect to x_g: dW/dr (x_g - x_j) / r
-                            gfac = norms[dim - 1] * ihd * ih * dshape_of(kid, dist * ih) / dist if dist > 0.0 else 0.0
-                            vol = mass[j] / rho[j]
-                            a[0, 0] += vol * wv
-                            r[0] += mass[j] * wv
-                            for d in range(dim):
-                                a[0, d + 1] += vol * e[d] * wv
-                                gd = -gfac * e[d]
-                                a[d + 1, 0] += vol * gd
-                                r[d + 1] += mass[j] * gd
-                                for k in range(dim):
-                                    a[d + 1, k + 1] += vol * e[k] * gd
-                                vg[d] += vol * wv * vel[j, d]
-                shep = a[0, 0]
-                if shep < dry_share:  # no water at the ghost: the particle stays a dynamic one (DBC)
-                    face_rho[b] = np.nan
+        mf = mass[0]  # every fluid particle's mass and smoothing length
+        ih = 1.0 / h[0]
+        cw = norm * ih ** dim  # W = cw f(q)
+        cg = cw * ih  # grad_g W_gj = -cg f'(q) (x_j - x_g) / r
+        reach2 = (support * h[0]) ** 2
+        for blk in prange(bounds.shape[0] - 1):
+            mat = np.empty((nd, nd))
+            rhs = np.empty(nd)
+            for i in range(bounds[blk], bounds[blk + 1]):
+                ux = speed[body[i]] if kind[i] == PISTON else 0.0  # the wall's velocity (along x)
+                c0 = cells[i - n_fluid]
+                if c0 < 0:  # no water near the ghost: the particle stays a dynamic one (DBC)
+                    face_rho[i] = np.nan
                     if velocity_mode > 0:
-                        for d in range(dim):
-                            vel[b, d] = vw[d]
+                        vel[i, :] = 0.0
+                        vel[i, 0] = ux
                     continue
-                rg = r[0] / shep
-                back = 0.0  # (x_b - x_g) . grad rho = -2 d_b n . grad rho
-                if _solve(a, r, nd):
-                    rg = r[0]
-                    for d in range(dim):
-                        back -= 2.0 * depth[b] * normal[b, d] * r[d + 1]
-                rho[b] = max(rg + back, rho0)
-                face_rho[b] = max(rg + 0.5 * back, rho0)
-                if velocity_mode > 0:
-                    vn = 0.0
-                    for d in range(dim):
-                        vg[d] /= shep
-                        vn += (vg[d] - vw[d]) * normal[b, d]
-                    for d in range(dim):
-                        if velocity_mode == 1:
-                            vel[b, d] = 2.0 * vw[d] - vg[d]
+                n0, n1, n2 = normal[i, 0], normal[i, 1], normal[i, -1]
+                twice = 2.0 * depth[i]
+                g0 = pos[i, 0] + twice * n0
+                g1 = pos[i, 1] + twice * n1
+                g2 = pos[i, -1] + twice * n2
+                sw = 0.0  # sum f                 (r[0] / cw)
+                svw = 0.0  # sum f / rho          (a[0, 0] / cw)
+                s0 = s1 = s2 = 0.0  # sum f e / rho          (a[0, 1:] / cw)
+                t0 = t1 = t2 = 0.0  # sum f'/r e / rho       (a[1:, 0] / -cg)
+                u0 = u1 = u2 = 0.0  # sum f'/r e             (r[1:] / -cg)
+                m00 = m01 = m02 = m11 = m12 = m22 = 0.0  # sum f'/r e e^T / rho   (a[1:, 1:] / -cg)
+                v0 = v1 = v2 = 0.0  # sum f v / rho
+                for o in offsets:
+                    cc = c0 + o
+                    for j in range(start[cc], start[cc + 1]):
+                        e0 = pos[j, 0] - g0
+                        e1 = pos[j, 1] - g1
+                        dist2 = e0 * e0 + e1 * e1
+                        e2 = 0.0
+                        if three:
+                            e2 = pos[j, 2] - g2
+                            dist2 += e2 * e2
+                        if dist2 >= reach2:
+                            continue
+                        dist = math.sqrt(dist2)
+                        qg = dist * ih
+                        fw = shape_of(kid, qg)
+                        rj = rho[j]
+                        if dist > 0.0:
+                            inv = 1.0 / (dist * rj)  # one division: 1/rho_j = r inv, 1/r = rho_j inv
+                            vj = dist * inv
+                            fr = dshape_of(kid, qg) * rj * inv
                         else:
-                            vel[b, d] = vg[d] - 2.0 * vn * normal[b, d]
+                            vj = 1.0 / rj
+                            fr = 0.0
+                        vw = vj * fw
+                        vf = vj * fr
+                        sw += fw
+                        svw += vw
+                        s0 += vw * e0
+                        s1 += vw * e1
+                        t0 += vf * e0
+                        t1 += vf * e1
+                        u0 += fr * e0
+                        u1 += fr * e1
+                        m00 += vf * e0 * e0
+                        m01 += vf * e0 * e1
+                        m11 += vf * e1 * e1
+                        if three:
+                            s2 += vw * e2
+                            t2 += vf * e2
+                            u2 += fr * e2
+                            m02 += vf * e0 * e2
+                            m12 += vf * e1 * e2
+                            m22 += vf * e2 * e2
+                        if velocity_mode > 0:
+                            v0 += vw * vel[j, 0]
+                            v1 += vw * vel[j, 1]
+                            if three:
+                                v2 += vw * vel[j, 2]
+                if mf * cw * svw < dry_share:  # the Shepard sum sum V W: too little water at the ghost
+                    face_rho[i] = np.nan
+                    if velocity_mode > 0:
+                        vel[i, :] = 0.0
+                        vel[i, 0] = ux
+                    continue
+                rg = sw / svw  # Shepard: sum m W / sum V W
+                mat[0, 0] = cw * svw
+                mat[0, 1] = cw * s0
+                mat[0, 2] = cw * s1
+                mat[1, 0] = -cg * t0
+                mat[2, 0] = -cg * t1
+                mat[1, 1] = -cg * m00
+                mat[1, 2] = mat[2, 1] = -cg * m01
+                mat[2, 2] = -cg * m11
+                rhs[0] = cw * sw
+                rhs[1] = -cg * u0
+                rhs[2] = -cg * u1
+                if three:
+                    mat[0, 3] = cw * s2
+                    mat[3, 0] = -cg * t2
+                    mat[1, 3] = mat[3, 1] = -cg * m02
+                    mat[2, 3] = mat[3, 2] = -cg * m12
+                    mat[3, 3] = -cg * m22
+                    rhs[3] = -cg * u2
+                back = 0.0  # (x_b - x_g) . grad rho = -2 d_b n . grad rho
+                if _solve(mat, rhs, nd):
+                    rg = rhs[0]
+                    back = -twice * (n0 * rhs[1] + n1 * rhs[2])
+                    if three:
+                        back -= twice * n2 * rhs[3]
+                rho[i] = max(rg + back, rho0)
+                face_rho[i] = max(rg + 0.5 * back, rho0)
+                if velocity_mode > 0:
+                    v0 /= svw
+                    v1 /= svw
+                    v2 /= svw
+                    vn = (v0 - ux) * n0 + v1 * n1 + (v2 * n2 if three else 0.0)
+                    if velocity_mode == 1:  # no-slip: v_b = 2 v_wall - v_g
+                        vel[i, 0] = 2.0 * ux - v0
+                        vel[i, 1] = -v1
+                        if three:
+                            vel[i, 2] = -v2
+                    else:  # free-slip: v_b = v_g - 2 ((v_g - v_wall) . n) n
+                        vel[i, 0] = v0 - 2.0 * vn * n0
+                        vel[i, 1] = v1 - 2.0 * vn * n1
+                        if three:
+                            vel[i, 2] = v2 - 2.0 * vn * n2
 
-    _CACHE[kernel.name] = ghost_values
-    return ghost_values
+    _CACHE[key] = ghost_cells, ghost_values
+    return ghost_cells, ghost_values
+
+
+class GhostPass:
+    """mDBC's ghost-node pass of one solver: `rebuild` with every neighbour rebuild (the ghost cells and
+    the share-out of the rows), then a call with every rate evaluation."""
+
+    def __init__(self, kernel):
+        self.kernel = kernel
+        self.cells = np.zeros(0, np.int64)  # per boundary row: its ghost's cell, -1 when dry
+        self.work = np.zeros(0, np.int64)
+        self.bounds = np.zeros(BLOCKS + 1, np.int64)  # block k: boundary rows bounds[k]:bounds[k + 1]
+        self.compiled = None
+
+    def rebuild(self, n_fluid, n_active, p, start, grid):
+        """After the particles are sorted: each boundary row's ghost cell and the BLOCKS runs of rows."""
+        if self.compiled is None:
+            self.compiled = _compile(self.kernel, p.dim)
+        nb = n_active - n_fluid
+        if self.cells.shape[0] != nb:
+            self.cells = np.zeros(nb, np.int64)
+            self.work = np.zeros(nb, np.int64)
+        self.compiled[0](n_fluid, n_active, p.pos, p.normal, p.depth, start, grid.origin, 1.0 / grid.cell,
+                         grid.shape, grid.strides, grid.offsets, self.cells, self.work)
+        done = np.cumsum(self.work)
+        total = done[-1] if nb else 0
+        self.bounds[:] = n_fluid + np.searchsorted(done, total * np.arange(BLOCKS + 1) / BLOCKS, side="right")
+
+    def __call__(self, n_fluid, p, speed, start, offsets, rho0, velocity_mode, dry_share, face_rho):
+        """Every boundary row's density (velocity with velocity_mode > 0) and face density."""
+        self.compiled[1](n_fluid, self.bounds, self.cells, p.pos, p.vel, p.rho, p.mass, p.h, p.normal, p.depth,
+                         p.kind, p.body, speed, start, offsets, rho0, velocity_mode, dry_share, face_rho)
+
+
+def build(kernel):
+    """A solver's mDBC pass for this kernel (the compiled code is shared between solvers)."""
+    return GhostPass(kernel)

@@ -170,6 +170,8 @@ class Solver:
         self.n_fluid, nb = self.nl.sort(self.p, rows)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
+        if self.ghost:  # mDBC: the ghost nodes' cells and the share-out of the boundary rows
+            self.ghost.rebuild(self.n_fluid, self.n_active, self.p, self.nl.start, self.grid)
         sol, g = self.solids, self.grid
         # a particle stays within half the skin of its cell until the next build, and so does a piston:
         # a margin of one cell (> the skin) keeps every particle that can reach a solid
@@ -203,9 +205,7 @@ class Solver:
 
     def _boundary_values(self):
         """mDBC: every boundary particle's density (and velocity, if asked) from its ghost node."""
-        p, g, s = self.p, self.grid, self.setup
-        self.ghost(self.n_fluid, self.n_active, p.pos, p.vel, p.rho, p.mass, p.h, p.normal, p.depth, p.kind, p.body,
-                   self.speed, self.nl.start, g.origin, 1.0 / g.cell, g.shape, g.strides, g.offsets, s.rho0,
+        self.ghost(self.n_fluid, self.p, self.speed, self.nl.start, self.grid.offsets, self.setup.rho0,
                    self.velocity_mode, MDBC_DRY, self.face_rho)
 
     def face_pressures(self):
