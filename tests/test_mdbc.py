@@ -78,29 +78,53 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
     np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)
 
 
+FULL_TANK = {**TANK, "fluid": [{"min": [0, 0], "max": [0.8, 0.3]}]}  # H = 0.3 m over the whole floor
+
+
+def _bottom_ratios(s, rho0=1000.0, g=9.81, H=0.3):
+    """P / rho0 g (H - z) at every wetted-row bottom particle away from the corners, and at its face
+    point, in x order."""
+    s._boundary_values()
+    p, na = s.p, s.n_active
+    bottom = (p.kind[:na] == WALL) & (p.area[:na] > 0) & (p.normal[:na, 1] > 0.9)
+    bottom &= (p.pos[:na, 0] > 0.1) & (p.pos[:na, 0] < 0.7)
+    order = np.argsort(p.pos[:na, 0][bottom])
+    face_z = (p.pos[:na, 1] + p.depth[:na] * p.normal[:na, 1])[bottom]
+    return ((s.pressures()[bottom] / (rho0 * g * (H - p.pos[:na, 1][bottom])))[order],
+            (s.face_pressures()[bottom] / (rho0 * g * (H - face_z)))[order])
+
+
+@pytest.mark.parametrize("profile", ["seed", "modern"])
+def test_boundary_pressure_from_a_hydrostatic_field_is_hydrostatic(profile):
+    # At t = 0 the water holds the hydrostatic density (seed eq. 17): the corrected interpolation is exact
+    # for a linear density, and the Tait profile's curvature rho'' = -(6/49) rho0 (rho0 g / B)^2 over the
+    # 2 d_b of the extrapolation adds about 0.05 % of rho0 g H at dx = 2 cm: within 0.1 %.
+    s = Solver(build_setup(load_scene(FULL_TANK, [f"physics.profile={profile}", "boundary.method=mdbc"])))
+    rows, faces = _bottom_ratios(s)
+    assert len(rows) > 20
+    np.testing.assert_allclose(rows, 1.0, atol=1e-3)
+    np.testing.assert_allclose(faces, 1.0, atol=1e-3)
+
+
 @pytest.mark.xfail(strict=True, reason="known today: the wetted-row pressure reads 2.8 % above rho0 g (H - z) on "
-                   "time average (0.2-0.6 s, modern scheme) at dx = 2 cm and at 1 cm, not the issue's 1 %; the dynamic "
-                   "boundary reads the same +2.6-2.9 %: the water's own discrete equilibrium with this kernel and "
-                   "h/dx, not the ghost interpolation (which is exact at t = 0)")
+                   "time average (0.2-0.6 s, modern scheme) at dx = 2 cm and at 1 cm, not the issue's 1 %, and the "
+                   "water's own bottom row 2.7 %: the water settles into the discrete equilibrium of the momentum "
+                   "equation. About half is the set-up (hydrostatic densities on an evenly spaced lattice, so that "
+                   "m / rho is not the particle's share of the space: started with the rows compressed to their "
+                   "densities it reads 1.46 % at 2 cm, 1.45 % at 1 cm), the rest the equilibrium of the pressure "
+                   "term at h = 1.414 dx (1.00 % at h = 2 dx); mDBC's value is the water's own near-wall pressure "
+                   "extrapolated to the particle")
 def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic():
     # rho0 g (H - z), averaged over 0.2-0.6 s, at every wetted-row bottom particle away from the corners
-    # and at their face points, within 1 % (the issue's figure; the kernel-corrected interpolation is
-    # exact for a linear field).
-    doc = {**TANK, "fluid": [{"min": [0, 0], "max": [0.8, 0.3]}]}
-    s = Solver(build_setup(load_scene(doc, ["physics.profile=modern"])))
-    rho0, g, H = 1000.0, 9.81, 0.3
+    # and at their face points, within 1 % (the issue's figure).
+    s = Solver(build_setup(load_scene(FULL_TANK, ["physics.profile=modern"])))
     rows, faces = [], []
     while s.t < 0.6:
         s.step()
         if s.t > 0.2 and s.steps % 20 == 0:  # time mean: the start's acoustic sloshing averages out
-            s._boundary_values()
-            p, na = s.p, s.n_active
-            bottom = (p.kind[:na] == WALL) & (p.area[:na] > 0) & (p.normal[:na, 1] > 0.9)
-            bottom &= (p.pos[:na, 0] > 0.1) & (p.pos[:na, 0] < 0.7)
-            order = np.argsort(p.pos[:na, 0][bottom])
-            face_z = (p.pos[:na, 1] + p.depth[:na] * p.normal[:na, 1])[bottom]
-            rows.append((s.pressures()[bottom] / (rho0 * g * (H - p.pos[:na, 1][bottom])))[order])
-            faces.append((s.face_pressures()[bottom] / (rho0 * g * (H - face_z)))[order])
+            row, face = _bottom_ratios(s)
+            rows.append(row)
+            faces.append(face)
     np.testing.assert_allclose(np.mean(rows, axis=0), 1.0, atol=0.01)
     np.testing.assert_allclose(np.mean(faces, axis=0), 1.0, atol=0.01)
     assert not (s.p.kind[:s.n_fluid] != FLUID).any()
