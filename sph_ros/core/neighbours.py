@@ -102,21 +102,24 @@ BINS = 16  # per colour: runs of tiles of about equal work, split between the th
 
 
 @njit(cache=True, inline="always")
-def _scan(i, pos, h, lo, hi, half_support, skin, nbr, base, fill):
-    three = pos.shape[1] == 3
-    xi, yi, zi, hi_s = pos[i, 0], pos[i, 1], pos[i, -1], half_support * h[i] + skin
+def _scan(x, h, xi, yi, zi, reach_i, lo, hi, half_support, nbr, base, fill, dim):
+    """Count (and with fill, write from base) the particles j of lo..hi within reach of row i: closer than
+    reach_i + half_support h_j (the support at h_ij plus the skin). x is the positions flattened
+    (rows_flat); j is unsigned there, as in the pair loops."""
     n = 0
-    for j in range(lo, hi):
-        ex = xi - pos[j, 0]
-        ey = yi - pos[j, 1]
+    for jj in range(lo, hi):
+        j = np.uint64(jj)
+        b = np.uint64(dim) * j
+        ex = xi - x[b]
+        ey = yi - x[b + ONE]
         r2 = ex * ex + ey * ey
-        if three:
-            ez = zi - pos[j, 2]
+        if dim == 3:
+            ez = zi - x[b + TWO]
             r2 += ez * ez
-        rc = hi_s + half_support * h[j]  # support h_ij + skin, h_ij the mean smoothing length
+        rc = reach_i + half_support * h[j]
         if fill:
-            nbr[base + n] = j
-        n += (r2 < rc * rc) & (j != i)
+            nbr[base + n] = jj
+        n += r2 < rc * rc
     return n
 
 
@@ -124,18 +127,23 @@ def _scan(i, pos, h, lo, hi, half_support, skin, nbr, base, fill):
 def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, half_support, skin, ptr, nbr, split, fill):
     """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every fluid
     row: fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones."""
+    dim = pos.shape[1]
+    x = rows_flat(pos)
     for i in prange(n_fluid):
         c = keys[i]
         base = ptr[i]
-        n = _scan(i, pos, h, i + 1, start[c + 1], half_support, skin, nbr, base, fill)
+        a = dim * i
+        xi, yi, zi = x[a], x[a + 1], x[a + dim - 1]
+        reach = half_support * h[i] + skin
+        n = _scan(x, h, xi, yi, zi, reach, i + 1, start[c + 1], half_support, nbr, base, fill, dim)
         for o in forward:
             cc = c + o
-            n += _scan(i, pos, h, start[cc], start[cc + 1], half_support, skin, nbr, base + n, fill)
+            n += _scan(x, h, xi, yi, zi, reach, start[cc], start[cc + 1], half_support, nbr, base + n, fill, dim)
         if fill:
             split[i] = base + n
         for o in offsets:
             b = ncells + c + o
-            n += _scan(i, pos, h, start[b], start[b + 1], half_support, skin, nbr, base + n, fill)
+            n += _scan(x, h, xi, yi, zi, reach, start[b], start[b + 1], half_support, nbr, base + n, fill, dim)
         if not fill:
             ptr[i + 1] = n + 1  # with the spare slot
 
