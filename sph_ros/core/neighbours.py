@@ -123,29 +123,37 @@ def _scan(x, h, xi, yi, zi, reach_i, lo, hi, half_support, nbr, base, fill, dim)
     return n
 
 
-@njit(parallel=True, cache=True)
-def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, half_support, skin, ptr, nbr, split, fill):
-    """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every fluid
-    row: fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones."""
-    dim = pos.shape[1]
-    x = rows_flat(pos)
-    for i in prange(n_fluid):
-        c = keys[i]
-        base = ptr[i]
-        a = dim * i
-        xi, yi, zi = x[a], x[a + 1], x[a + dim - 1]
-        reach = half_support * h[i] + skin
-        n = _scan(x, h, xi, yi, zi, reach, i + 1, start[c + 1], half_support, nbr, base, fill, dim)
-        for o in forward:
-            cc = c + o
-            n += _scan(x, h, xi, yi, zi, reach, start[cc], start[cc + 1], half_support, nbr, base + n, fill, dim)
-        if fill:
-            split[i] = base + n
-        for o in offsets:
-            b = ncells + c + o
-            n += _scan(x, h, xi, yi, zi, reach, start[b], start[b + 1], half_support, nbr, base + n, fill, dim)
-        if not fill:
-            ptr[i + 1] = n + 1  # with the spare slot
+def _neighbour_pass(dim):
+    """neighbour_pass compiled for one dimension (a constant of its code, as in the pair loops)."""
+
+    @njit(parallel=True, cache=True)
+    def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, half_support, skin, ptr, nbr, split,
+                       fill):
+        """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every fluid
+        row: fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones."""
+        x = rows_flat(pos)
+        for i in prange(n_fluid):
+            c = keys[i]
+            base = ptr[i]
+            a = dim * i
+            xi, yi, zi = x[a], x[a + 1], x[a + dim - 1]
+            reach = half_support * h[i] + skin
+            n = _scan(x, h, xi, yi, zi, reach, i + 1, start[c + 1], half_support, nbr, base, fill, dim)
+            for o in forward:
+                cc = c + o
+                n += _scan(x, h, xi, yi, zi, reach, start[cc], start[cc + 1], half_support, nbr, base + n, fill, dim)
+            if fill:
+                split[i] = base + n
+            for o in offsets:
+                b = ncells + c + o
+                n += _scan(x, h, xi, yi, zi, reach, start[b], start[b + 1], half_support, nbr, base + n, fill, dim)
+            if not fill:
+                ptr[i + 1] = n + 1  # with the spare slot
+
+    return neighbour_pass
+
+
+NEIGHBOUR_PASS = {2: _neighbour_pass(2), 3: _neighbour_pass(3)}  # each compiled on its first call
 
 
 @njit(cache=True)
@@ -246,6 +254,7 @@ class NeighbourList:
         g = self.grid
         args = (n_fluid, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.forward,
                 0.5 * self.support, self.skin)
+        neighbour_pass = NEIGHBOUR_PASS[parts.pos.shape[1]]
         neighbour_pass(*args, self.ptr, self.nbr, self.split, False)
         self.ptr[0] = 0
         np.cumsum(self.ptr[1:n_fluid + 1], out=self.ptr[1:n_fluid + 1])
