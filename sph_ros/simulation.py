@@ -225,11 +225,11 @@ class Simulation:
 
     def _send(self, source, t, data):
         """Build the messages of every topic made from `source` (see io.topics), hand each to the node
-        (no-op headless), log and mirror it."""
-        for name, cdr in self.topics.messages(source, t, data):
+        (no-op headless), log it and mirror what it carries."""
+        for name, content, cdr in self.topics.messages(source, t, data):
             if self.publish:
                 self.publish(name, cdr)
-            self.outputs.write(name, t, cdr)
+            self.outputs.write(name, t, cdr, content)
 
     def sample(self):
         rec = self.measure.sample()

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from sph_ros.io import messages as m
 from sph_ros.io.topics import SERIES_ROOTS
 from sph_ros.io.rerun_log import SOLID_RGB, TIMELINE, RerunLog, colormap
 
@@ -90,7 +89,7 @@ def test_scene_markers_become_static_entities(tmp_path):
                {"ns": "slopes", "id": 0, "kind": "TRIANGLE_LIST", "rgba": (1, 1, 0, 1), "size": (1, 1, 1),
                 "points": [(0, 0, 0), (1, 0, 0), (1, 1, 1)]}]
     with RerunLog(tmp_path / "s.rrd") as log:
-        log.markers(m.decode(m.TYPES["marker_array"], m.marker_array(0.0, "sph_world", markers)).markers)
+        log.markers(markers)
     static = {c.entity_path: c for c in chunks(tmp_path / "s.rrd") if c.is_static}
     assert {"/scene/tank/0", "/scene/structures/0", "/scene/probes/0", "/scene/slopes/0"} <= set(static)
     box = static["/scene/structures/0"].to_record_batch()

@@ -69,7 +69,7 @@ def test_scene_topics_follow_the_namespace(scene):
 
 def test_measurements_in_their_frames(scene):
     topics = tp.SceneTopics(scene, frames=Frames(prefix="tank1/"))
-    out = {n: cdr for n, cdr in topics.messages("record", 1.25, record(scene))}
+    out = {n: cdr for n, _, cdr in topics.messages("record", 1.25, record(scene))}
     g1 = msg.decode(msg.TYPES["point_stamped"], out["/sph/gauges/g1"])
     assert g1.header.frame_id == "tank1/sph_world"
     assert (g1.point.x, g1.point.z) == (1.5, pytest.approx(0.4 + 0.03))  # surface height: still water 0.4 m + eta
@@ -82,7 +82,7 @@ def test_measurements_in_their_frames(scene):
 
 def test_static_transforms_and_markers(scene):
     topics = tp.SceneTopics(scene, frames=Frames(world="map", prefix="tank1/", origin=(1.0, 2.0, 0.0)))
-    out = dict(topics.messages("scene", 0.0, scene))
+    out = {n: cdr for n, _, cdr in topics.messages("scene", 0.0, scene)}
     tf = msg.decode(msg.TYPES["tf_message"], out["/tf_static"]).transforms
     got = {(x.header.frame_id, x.child_frame_id): (x.transform.translation.x, x.transform.translation.y,
                                                      x.transform.translation.z) for x in tf}

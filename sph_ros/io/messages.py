@@ -167,24 +167,36 @@ def clock(t: float) -> bytes:
     return _CDR_LE + _TIME.pack(*_sec_nsec(t))
 
 
-def pointcloud2(t: float, frame_id: str, fields: Mapping[str, np.ndarray]) -> bytes:
-    """sensor_msgs/PointCloud2 (height 1, dense, little endian) from 1-D arrays of equal length."""
+def cloud_array(fields: Mapping[str, np.ndarray]) -> np.ndarray:
+    """The points of a PointCloud2 as a structured array, one field per array of ``fields`` (1-D, equal
+    length) in CLOUD_DTYPES' type: what the message carries, made once for the message and the mirror."""
     dtype = np.dtype([(k, CLOUD_DTYPES.get(k, np.asarray(v).dtype)) for k, v in fields.items()])
     n = len(next(iter(fields.values()))) if fields else 0
-    buf = np.empty(n, dtype=dtype)
+    points = np.empty(n, dtype=dtype)
     for k, v in fields.items():
-        buf[k] = v
+        points[k] = v
+    return points
+
+
+def pointcloud2(t: float, frame_id: str, fields: Mapping[str, np.ndarray]) -> bytes:
+    """sensor_msgs/PointCloud2 (height 1, dense, little endian) from 1-D arrays of equal length."""
+    return pointcloud2_points(t, frame_id, cloud_array(fields))
+
+
+def pointcloud2_points(t: float, frame_id: str, points: np.ndarray) -> bytes:
+    """sensor_msgs/PointCloud2 (height 1, dense, little endian) of a structured array (cloud_array)."""
+    dtype = points.dtype
     c = _Cdr()
     c.header(t, frame_id)
-    c.u32(1, n, len(dtype.names or ()))  # height, width, the PointFields
+    c.u32(1, len(points), len(dtype.names or ()))  # height, width, the PointFields
     for k in dtype.names or ():
         c.put(_cdr_name(k), 4)
         c.u32(dtype.fields[k][1])
         c.u8(_POINTFIELD_TYPES[dtype[k]])
         c.u32(1)
     c.u8(0)  # little endian
-    c.u32(dtype.itemsize, dtype.itemsize * n, buf.nbytes)  # point_step, row_step, the data's length
-    c.put(buf.tobytes(), 1)
+    c.u32(dtype.itemsize, points.nbytes, points.nbytes)  # point_step, row_step, the data's length
+    c.put(points.view(np.uint8), 1)  # its bytes, joined into the message without a copy of their own
     c.u8(1)  # dense
     return c.cdr()
 
@@ -282,6 +294,17 @@ def marker_array(t: float, frame: str, markers: Iterable[Mapping[str, Any]]) -> 
                        color=_T["std_msgs/msg/ColorRGBA"](r=r, g=g, b=b, a=a),
                        points=[_point(p) for p in mk.get("points", ())]))
     return _ser(_T[TYPES["marker_array"]](markers=out))
+
+
+def marker_dicts(msg: Any) -> list[dict[str, Any]]:
+    """The markers of a decoded visualization_msgs/MarkerArray as marker_array's dicts (the inverse of
+    marker_array, for a log that has only the message)."""
+    kinds = {v: k for k, v in MARKER.items()}
+    return [{"ns": mk.ns, "id": mk.id, "kind": kinds.get(mk.type, mk.type),
+             "rgba": (mk.color.r, mk.color.g, mk.color.b, mk.color.a),
+             "centre": (mk.pose.position.x, mk.pose.position.y, mk.pose.position.z),
+             "size": (mk.scale.x, mk.scale.y, mk.scale.z), "points": [(q.x, q.y, q.z) for q in mk.points]}
+            for mk in msg.markers]
 
 
 def tf_message(t: float, transforms: Iterable[tuple[str, str, Sequence[float]]]) -> bytes:

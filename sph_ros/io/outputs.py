@@ -6,7 +6,6 @@ import os
 import socket
 import time
 
-from . import messages as msg
 from .mcap_log import Rosbag2Log
 
 
@@ -54,13 +53,14 @@ class Outputs:
             self.close()
             raise
 
-    def write(self, name, t, cdr):
-        """Log one message already serialised on its (resolved) topic, and mirror it to Rerun."""
+    def write(self, name, t, cdr, content):
+        """Log one message already serialised on its (resolved) topic, and mirror what it carries
+        (`content`, see io.topics.Topic) to Rerun."""
         topic, instance = self.topics.by_name[name]
         if self.log and topic.logged:
             self.log.write(name, t, cdr)
         if self.rerun is not None and topic.mirror:
-            self._rr(topic.mirror, t, msg.decode(topic.type, cdr), instance)
+            self._rr(topic.mirror, t, content, instance)
 
     def _rr(self, mirror, *args):
         """`mirror(rerun, *args)` on the Rerun stream; every FLUSH_EVERY_S also a flush of a file-only

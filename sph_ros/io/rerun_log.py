@@ -70,23 +70,22 @@ class RerunLog:
         self.rec.set_time(TIMELINE, duration=t)
         self.rec.log("particles", rr.Points3D(positions, colors=colors, radii=radius))
 
-    def markers(self, markers: Sequence) -> None:
-        """Log decoded visualization_msgs/Marker objects as static entities scene/<ns>/<id>: cubes
-        as boxes, line lists as segments, sphere lists as points, triangle lists as meshes."""
+    def markers(self, markers: Sequence[dict]) -> None:
+        """Log marker dicts (io.messages.marker_array's) as static entities scene/<ns>/<id>: cubes as
+        boxes, line lists as segments, sphere lists as points, triangle lists as meshes."""
         for mk in markers:
-            c = mk.color
-            rgba = [int(round(255 * v)) for v in (c.r, c.g, c.b, c.a)]
-            pts = np.array([[p.x, p.y, p.z] for p in mk.points]).reshape(-1, 3)
-            centre = [mk.pose.position.x, mk.pose.position.y, mk.pose.position.z]
-            size = np.array([mk.scale.x, mk.scale.y, mk.scale.z])
+            rgba = [int(round(255 * float(v))) for v in np.float32(mk["rgba"])]  # ColorRGBA's float32, as sent
+            pts = np.array(mk.get("points", ()), dtype=float).reshape(-1, 3)
+            centre = [float(c) for c in mk.get("centre", (0.0, 0.0, 0.0))]
+            size = np.array(mk["size"], dtype=float)
             archetype = {
-                1: lambda: rr.Boxes3D(centers=[centre], half_sizes=[0.5 * size], colors=[rgba]),
-                5: lambda: rr.LineStrips3D(pts.reshape(-1, 2, 3), colors=[rgba], radii=0.5 * size[0]),
-                7: lambda: rr.Points3D(pts, colors=[rgba], radii=0.5 * size[0]),
-                11: lambda: rr.Mesh3D(vertex_positions=pts, vertex_colors=[rgba] * len(pts)),
-            }.get(mk.type)
+                "CUBE": lambda: rr.Boxes3D(centers=[centre], half_sizes=[0.5 * size], colors=[rgba]),
+                "LINE_LIST": lambda: rr.LineStrips3D(pts.reshape(-1, 2, 3), colors=[rgba], radii=0.5 * size[0]),
+                "SPHERE_LIST": lambda: rr.Points3D(pts, colors=[rgba], radii=0.5 * size[0]),
+                "TRIANGLE_LIST": lambda: rr.Mesh3D(vertex_positions=pts, vertex_colors=[rgba] * len(pts)),
+            }.get(mk["kind"])
             if archetype is not None:
-                self.rec.log(f"scene/{mk.ns}/{mk.id}", archetype(), static=True)
+                self.rec.log(f"scene/{mk['ns']}/{int(mk['id'])}", archetype(), static=True)
 
     def scalar(self, t: float, path: str, value: float | Sequence[float]) -> None:
         """Log one point (or several series) of a time series at ``path``, e.g. ``gauges/g1``."""

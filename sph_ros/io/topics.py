@@ -2,8 +2,9 @@
 
 Each topic is declared once, in REGISTRY: its name (relative, so that a namespace or a remapping
 moves it; /clock, /diagnostics and /tf_static stay global as ROS expects), its message type, QoS,
-what it is built from and when, its live-rate parameter, its builder, whether it is logged, and how
-it is mirrored to Rerun. The node, the headless run, the log, the Rerun mirror, replay and the README
+what it is built from and when, its live-rate parameter, what the message carries and its builder,
+whether it is logged, and how it is mirrored to Rerun (from what the message carries, not from the
+message decoded again). The node, the headless run, the log, the Rerun mirror, replay and the README
 table all read it: adding a topic means adding an entry here and its builder.
 
 `SceneTopics` applies the registry to one scene (only what the scene declares has a topic) under one
@@ -48,10 +49,16 @@ def _if_wavemakers(scene):
     return [None] if scene["wavemakers"] else []
 
 
+def _as_is(ctx, data, name):
+    return data
+
+
 @dataclass(frozen=True)
 class Topic:
-    """One entry of the registry. `build(ctx, t, data, name) -> CDR bytes` (ctx: the SceneTopics) from
-    the data of its source; `mirror(rerun, t, decoded message, name)` logs it to Rerun under `series`."""
+    """One entry of the registry. `content(ctx, data, name)` is what the message carries, from the data
+    of its source (ctx: the SceneTopics); `build(ctx, t, content, name) -> CDR bytes` packs it and
+    `mirror(rerun, t, content, name)` logs the same to Rerun under `series`; `unpack(decoded message)`
+    gives the content back from a logged message (replay has only the CDR)."""
     key: str
     pattern: str  # "{name}" stands for the instance (gauge, probe, structure, wavemaker)
     type: str
@@ -64,6 +71,8 @@ class Topic:
     logged: bool = True
     mirror: Callable | None = None
     series: str | None = None  # Rerun time-series root the mirror writes under
+    content: Callable = _as_is
+    unpack: Callable | None = None  # decoded message -> content, for the mirror of a log
 
     @property
     def subscribed(self):
@@ -83,29 +92,40 @@ class Topic:
         return re.compile(("^" if self.pattern.startswith("/") else "^(?:/[^/]+)*/") + body + "$")
 
 
-# --- builders ------------------------------------------------------------------------------------------
-def _gauge(ctx, t, rec, name):
+# --- what the messages carry, from their sources' data ----------------------------------------------------
+def _gauge_point(ctx, rec, name):
+    """The gauge's x, y and the height of the surface over it (still water + eta)."""
     x, y, eta = rec["gauges"][name]
-    return msg.point_stamped(t, ctx.frames.sim, x, y, ctx.still[name] + eta)
+    return float(x), float(y), float(ctx.still[name] + eta)
 
 
-def _probe(ctx, t, rec, name):
-    return msg.vector3_stamped(t, ctx.frames.sim, *[float(c) for c in rec["probes"][name]])
+def _probe_velocity(ctx, rec, name):
+    return [float(c) for c in rec["probes"][name]]
 
 
-def _pressure(ctx, t, rec, name):
-    return msg.fluid_pressure(t, ctx.frames.sim, rec["pressure_probes"][name] + P_ATM)
+def _absolute_pressure(ctx, rec, name):
+    return float(rec["pressure_probes"][name] + P_ATM)
 
 
-def _wrench(ctx, t, rec, name):
+def _wrench_values(ctx, rec, name):
+    """(force, moment) as lists of floats."""
     force, moment = rec["structures"][name]
-    return msg.wrench_stamped(t, ctx.frames.structure(name), force.tolist(), moment.tolist())
+    return [float(c) for c in force[:3]], [float(c) for c in moment[:3]]
 
 
-def _joints(ctx, t, rec, name):
-    names = list(rec["wavemakers"])
-    x, u, f = zip(*rec["wavemakers"].values())
-    return msg.joint_state(t, names, x, u, f)
+def _joint_values(ctx, rec, name):
+    """{joint: (position, velocity, effort)} of every piston."""
+    return {joint: tuple(float(v) for v in xuf) for joint, xuf in rec["wavemakers"].items()}
+
+
+# --- builders ------------------------------------------------------------------------------------------
+def _wrench(ctx, t, wrench, name):
+    return msg.wrench_stamped(t, ctx.frames.structure(name), *wrench)
+
+
+def _joints(ctx, t, joints, name):
+    x, u, f = zip(*joints.values())
+    return msg.joint_state(t, list(joints), x, u, f)
 
 
 def _diagnostics(ctx, t, stats, name):
@@ -116,24 +136,33 @@ def _diagnostics(ctx, t, stats, name):
     return msg.diagnostic_array(t, [(ctx.diagnostic_name, level, stats["message"], values)])
 
 
-# --- Rerun mirrors ---------------------------------------------------------------------------------------
-def _mirror_cloud(rr, t, d, name):
-    c = msg.cloud_points(d)
-    pos = np.stack([c["x"], c["y"], c["z"]], axis=1)
-    speed = np.sqrt(c["vx"].astype(float) ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
-    kinds = c["kind"] if "kind" in c.dtype.names else np.zeros(len(c), np.uint8)
-    rr.particles(t, pos, speed, c["pressure"], kinds)
+# --- Rerun mirrors, and the content of a decoded message for them ----------------------------------------------
+def _mirror_cloud(rr, t, points, name):
+    """points: the cloud's structured array (messages.cloud_array)."""
+    pos = np.stack([points["x"], points["y"], points["z"]], axis=1)
+    speed = np.sqrt(points["vx"].astype(float) ** 2 + points["vy"] ** 2 + points["vz"] ** 2)
+    kinds = points["kind"] if "kind" in points.dtype.names else np.zeros(len(points), np.uint8)
+    rr.particles(t, pos, speed, points["pressure"], kinds)
 
 
-def _mirror_wrench(rr, t, d, name):
+def _mirror_wrench(rr, t, wrench, name):
+    force, moment = wrench
+    rr.scalar(t, f"forces/{name}/force", force)
+    rr.scalar(t, f"forces/{name}/moment", moment)
+
+
+def _mirror_joints(rr, t, joints, name):
+    for joint, values in joints.items():
+        rr.scalar(t, f"wavemaker/{joint}", list(values))
+
+
+def _unpack_wrench(d):
     f, q = d.wrench.force, d.wrench.torque
-    rr.scalar(t, f"forces/{name}/force", [f.x, f.y, f.z])
-    rr.scalar(t, f"forces/{name}/moment", [q.x, q.y, q.z])
+    return [f.x, f.y, f.z], [q.x, q.y, q.z]
 
 
-def _mirror_joints(rr, t, d, name):
-    for i, joint in enumerate(d.name):
-        rr.scalar(t, f"wavemaker/{joint}", [d.position[i], d.velocity[i], d.effort[i]])
+def _unpack_joints(d):
+    return {joint: (d.position[i], d.velocity[i], d.effort[i]) for i, joint in enumerate(d.name)}
 
 
 REGISTRY = (
@@ -141,38 +170,49 @@ REGISTRY = (
           build=lambda ctx, t, rec, name: msg.clock(t)),
     Topic("particles", "sph/particles", msg.TYPES["pointcloud2"], "cloud",
           "x, y, z, vx, vy, vz, pressure, density (float32), kind (uint8: 0 fluid) in `sph_world`",
-          build=lambda ctx, t, fields, name: msg.pointcloud2(t, ctx.frames.sim, fields), qos="sensor",
-          mirror=_mirror_cloud),
+          content=lambda ctx, fields, name: msg.cloud_array(fields),
+          build=lambda ctx, t, points, name: msg.pointcloud2_points(t, ctx.frames.sim, points), qos="sensor",
+          mirror=_mirror_cloud, unpack=msg.cloud_points),
     Topic("gauges", "sph/gauges/{name}", msg.TYPES["point_stamped"], "record",
           "the free surface over the gauge in `sph_world`: x, y of the gauge, z = surface height "
           "(the elevation above still water is `gauge.<name>.eta` in measurements.csv)",
-          _named("measurements", "gauges"), _gauge, rate="gauges", series="gauges",
-          mirror=lambda rr, t, d, name: rr.scalar(t, f"gauges/{name}", d.point.z)),
+          _named("measurements", "gauges"), lambda ctx, t, xyz, name: msg.point_stamped(t, ctx.frames.sim, *xyz),
+          rate="gauges", series="gauges", content=_gauge_point,
+          mirror=lambda rr, t, xyz, name: rr.scalar(t, f"gauges/{name}", xyz[2]),
+          unpack=lambda d: (d.point.x, d.point.y, d.point.z)),
     Topic("probes", "sph/probes/{name}", msg.TYPES["vector3_stamped"], "record",
           "kernel-averaged fluid velocity (m/s) at the probe, in `sph_world`",
-          _named("measurements", "probes"), _probe, rate="probes", series="probes",
-          mirror=lambda rr, t, d, name: rr.scalar(t, f"probes/{name}", [d.vector.x, d.vector.y, d.vector.z])),
+          _named("measurements", "probes"), lambda ctx, t, v, name: msg.vector3_stamped(t, ctx.frames.sim, *v),
+          rate="probes", series="probes", content=_probe_velocity,
+          mirror=lambda rr, t, v, name: rr.scalar(t, f"probes/{name}", v),
+          unpack=lambda d: [d.vector.x, d.vector.y, d.vector.z]),
     Topic("pressure", "sph/pressure/{name}", msg.TYPES["fluid_pressure"], "record",
           f"absolute pressure (Pa): the solver's (0 at the free surface, `pressure.<name>` in measurements.csv) "
           f"+ {P_ATM:g} Pa; NaN where no water is within reach",
-          _named("measurements", "pressure_probes"), _pressure, rate="pressure", series="pressure",
-          mirror=lambda rr, t, d, name: rr.scalar(t, f"pressure/{name}", d.fluid_pressure)),
+          _named("measurements", "pressure_probes"),
+          lambda ctx, t, pa, name: msg.fluid_pressure(t, ctx.frames.sim, pa), rate="pressure", series="pressure",
+          content=_absolute_pressure, mirror=lambda rr, t, pa, name: rr.scalar(t, f"pressure/{name}", pa),
+          unpack=lambda d: d.fluid_pressure),
     Topic("wrenches", "sph/structures/{name}/wrench", msg.TYPES["wrench_stamped"], "record",
           "force (N; N/m in 2D) and moment about the structure's reference point, in frame `<name>` (origin there)",
-          _named("structures"), _wrench, rate="wrenches", series="forces", mirror=_mirror_wrench),
+          _named("structures"), _wrench, rate="wrenches", series="forces", content=_wrench_values,
+          mirror=_mirror_wrench, unpack=_unpack_wrench),
     Topic("commands", "sph/wavemaker/{name}/command", msg.TYPES["float64"], "command",
           "target piston displacement (m)", _named("wavemakers"), series="wavemaker",
-          mirror=lambda rr, t, d, name: rr.scalar(t, f"wavemaker/{name}/command", d.data)),
+          mirror=lambda rr, t, value, name: rr.scalar(t, f"wavemaker/{name}/command", value),
+          unpack=lambda d: d.data),
     Topic("joint_states", "sph/wavemaker/joint_states", msg.TYPES["joint_state"], "record",
           "each piston as a prismatic joint (urdf/piston.urdf): position (m), velocity (m/s), effort = fluid force (N)",
-          _if_wavemakers, _joints, rate="joint_states", series="wavemaker", mirror=_mirror_joints),
+          _if_wavemakers, _joints, rate="joint_states", series="wavemaker", content=_joint_values,
+          mirror=_mirror_joints, unpack=_unpack_joints),
     Topic("diagnostics", "/diagnostics", msg.TYPES["diagnostic_array"], "stats",
           "steps/s, real-time factor asked and achieved, particles, rejected commands by reason, stability",
           build=_diagnostics, rate="diagnostics"),
     Topic("scene", "sph/scene", msg.TYPES["marker_array"], "scene",
           "the set-up in `sph_world`: tank, slopes, structures, gauges, probes, pistons",
-          build=lambda ctx, t, scene, name: msg.marker_array(t, ctx.frames.sim, scene_markers(scene)),
-          qos="latched", mirror=lambda rr, t, d, name: rr.markers(d.markers)),
+          content=lambda ctx, scene, name: scene_markers(scene),
+          build=lambda ctx, t, markers, name: msg.marker_array(t, ctx.frames.sim, markers),
+          qos="latched", mirror=lambda rr, t, markers, name: rr.markers(markers), unpack=msg.marker_dicts),
     Topic("tf_static", "/tf_static", msg.TYPES["tf_message"], "scene",
           "`world` -> `sph_world` -> each structure's frame (live only where tf2_msgs is installed)",
           build=lambda ctx, t, scene, name: msg.tf_message(t, static_transforms(scene, ctx.frames)), qos="latched"),
@@ -236,8 +276,13 @@ class SceneTopics:
         return next(n for n, t, i in self.entries if t.key == key and i == instance)
 
     def messages(self, source, t, data):
-        """[(resolved name, CDR bytes)] of every topic built from `source` (a key of SCHEDULE)."""
-        return [(n, topic.build(self, t, data, i)) for n, topic, i in self.by_source[source]]
+        """[(resolved name, content, CDR bytes)] of every topic built from `source` (a key of SCHEDULE):
+        what each message carries (Topic.content, for the mirror) and the message."""
+        out = []
+        for n, topic, i in self.by_source[source]:
+            content = topic.content(self, data, i)
+            out.append((n, content, topic.build(self, t, content, i)))
+        return out
 
 
 def cloud_fields(solver, include_boundary=False):

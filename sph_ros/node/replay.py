@@ -123,7 +123,7 @@ def to_rerun(folder, out):
             if not found or found[0].mirror is None:
                 continue
             topic, instance = found
-            topic.mirror(rr, m.log_time * 1e-9, msg.decode(m.type_name, m.data), instance)
+            topic.mirror(rr, m.log_time * 1e-9, topic.unpack(msg.decode(m.type_name, m.data)), instance)
             counts[m.type_name] = counts.get(m.type_name, 0) + 1
     return counts
 

@@ -395,7 +395,7 @@ class SolverBase:
         sim = self.sim
         for name, value, cdr in self.inbox.take():
             topic = self.drive_topics[name]
-            sim.outputs.write(topic, sim.t, cdr)
+            sim.outputs.write(topic, sim.t, cdr, value)
             reason = self.drives[name].command(value, sim.t)
             if reason:
                 self.rejected[rejection_key(value)] += 1
