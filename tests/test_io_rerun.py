@@ -11,7 +11,7 @@ import pytest
 from rerun.chunk import RrdReader
 
 from sph_ros.io.topics import SERIES_ROOTS
-from sph_ros.io.rerun_log import SOLID_RGB, TIMELINE, RerunLog, colormap
+from sph_ros.io.rerun_log import LOG_TIME, SERIES_BATCH, SOLID_RGB, TIMELINE, RerunLog, colormap
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 
@@ -67,6 +67,37 @@ def test_recording_has_entities_timeline_and_blueprint(tmp_path):
 
 
 @pytest.mark.skipif(not RERUN_CLI.exists(), reason="rerun CLI not installed")
+def series_rows(path):
+    """(entity, sim_time ns, values) of every time-series row of a recording, and the timelines they are on."""
+    rows, timelines = [], set()
+    for c in chunks(path):
+        if c.is_static or c.entity_path == "/particles" or c.entity_path.startswith("/__"):
+            continue
+        timelines.update(c.timeline_names)
+        batch = c.to_record_batch()
+        rows += [(c.entity_path, t, repr(v)) for t, v in zip(batch.column(TIMELINE).cast("int64").to_pylist(),
+                                                             batch.column("Scalars:scalars").to_pylist())]
+    return sorted(rows), timelines
+
+
+def test_a_file_recording_sends_the_rows_that_logging_each_point_makes(tmp_path):
+    """A file-only recording sends its time series SERIES_BATCH points at a time: the same rows (time,
+    values, timelines) as one log() per point, which a live stream keeps."""
+    batched, single = RerunLog(tmp_path / "b.rrd"), RerunLog(tmp_path / "s.rrd")
+    single._series = None
+    for log in (batched, single):
+        for i in range(2 * SERIES_BATCH + 5):
+            t = 0.02 * i + 1e-10 * (i % 7)  # not whole nanoseconds
+            log.scalar(t, "gauges/g1", float("nan") if i == 3 else 0.1 * i)
+            log.scalar(t, "forces/deck/force", [1.0 * i, -2.0, 3.5])
+            if i % 10 == 0:
+                log.scalar(t, "wavemaker/piston/command", np.float64(0.01 * i))
+        log.close()
+    rows, timelines = series_rows(tmp_path / "b.rrd")
+    assert (rows, timelines) == series_rows(tmp_path / "s.rrd")
+    assert len(rows) == 2 * (2 * SERIES_BATCH + 5) + 14 and timelines == {TIMELINE, LOG_TIME}
+
+
 def test_rerun_cli_verifies_recording(tmp_path):
     path = tmp_path / "run.rrd"
     write_recording(path)

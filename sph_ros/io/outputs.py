@@ -164,12 +164,7 @@ def _rerun_log(path, connect, serve, app_id):
     if rec is None:
         log = RerunLog(path=path, app_id=app_id)
     else:
-        import rerun as rr
-
-        log = RerunLog.__new__(RerunLog)
-        log.url, log.rec, log._closed = None, rec, False
-        rec.set_sinks(rr.FileSink(os.fspath(path)))
-        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        log = RerunLog.to_file(rec, path)
         with open(os.path.join(os.path.dirname(os.fspath(path)), "blueprint.rbl"), "wb") as f:
             f.write(_blueprint_bytes(app_id))
     log.reusable, log.app_id = True, app_id

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import time
 from typing import Sequence
 
 import numpy as np
@@ -12,6 +13,10 @@ from sph_ros.io.blueprint import blueprint
 from sph_ros.io.topics import SERIES_ROOTS
 
 TIMELINE = "sim_time"
+LOG_TIME = "log_time"  # the wall-clock timeline rerun's log() adds to every row
+#: Points of one time series a file-only recording sends in one call (rerun's log() costs about as
+#: much per point as send_columns() does per call).
+SERIES_BATCH = 64
 #: Colour of particles whose kind is not 0 (walls, structures).
 SOLID_RGB = (150, 150, 150)
 # viridis sampled at 0, 0.1, ..., 1
@@ -30,7 +35,11 @@ def colormap(values: np.ndarray, value_range: tuple[float, float] | None = None)
 
 
 class RerunLog:
-    """One Rerun recording with its own stream; time is the ``sim_time`` timeline (seconds)."""
+    """One Rerun recording with its own stream; time is the ``sim_time`` timeline (seconds). A recording
+    to a file only (nobody watches it live) keeps the points of each time series and sends them
+    SERIES_BATCH at a time, and the rest at close."""
+
+    _series = None  # path -> ([sim ns], [log ns], [values]) not sent yet; None: each point at once
 
     def __init__(self, path: str | os.PathLike | None = None, connect: str | bool | None = None,
                  serve: bool = False, app_id: str = "sph_ros", *, port: int = 9876,
@@ -54,6 +63,17 @@ class RerunLog:
         view = rr.ViewCoordinates.RIGHT_HAND_Z_UP if z_up else rr.ViewCoordinates.RIGHT_HAND_Y_UP
         self.rec.log("/", view, static=True)
         self._closed = False
+        if path is not None and not connect and not serve:
+            self._series = {}
+
+    @classmethod
+    def to_file(cls, rec: rr.RecordingStream, path: str | os.PathLike) -> RerunLog:
+        """A recording to a new file on an existing stream (one reused from an earlier run)."""
+        log = cls.__new__(cls)
+        log.url, log.rec, log._closed, log._series = None, rec, False, {}
+        rec.set_sinks(rr.FileSink(os.fspath(path)))
+        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        return log
 
     def particles(self, t: float, positions: np.ndarray, speed: np.ndarray, pressure: np.ndarray,
                   kind: np.ndarray, color_by: str = "speed",
@@ -89,13 +109,37 @@ class RerunLog:
 
     def scalar(self, t: float, path: str, value: float | Sequence[float]) -> None:
         """Log one point (or several series) of a time series at ``path``, e.g. ``gauges/g1``."""
-        self.rec.set_time(TIMELINE, duration=t)
-        self.rec.log(path, rr.Scalars(value))
+        if self._series is None:
+            self.rec.set_time(TIMELINE, duration=t)
+            self.rec.log(path, rr.Scalars(value))
+            return
+        sim_ns, log_ns, values = self._series.setdefault(path, ([], [], []))
+        sim_ns.append(round(1e9 * float(t)))  # as set_time turns seconds into its nanoseconds
+        log_ns.append(time.time_ns())
+        values.append(value)
+        if len(values) >= SERIES_BATCH:
+            self._send_series(path)
+
+    def _send_series(self, path: str) -> None:
+        """The kept points of one series as the rows log() would have made: sim_time, log_time, values."""
+        sim_ns, log_ns, values = self._series.pop(path)
+        per_row = np.array(values, dtype=float).reshape(len(values), -1)
+        self.rec.send_columns(
+            path, indexes=[rr.TimeColumn(TIMELINE, duration=np.array(sim_ns).astype("timedelta64[ns]")),
+                           rr.TimeColumn(LOG_TIME, timestamp=np.array(log_ns).astype("datetime64[ns]"))],
+            columns=rr.Scalars.columns(scalars=per_row.ravel()).partition([per_row.shape[1]] * len(per_row)))
+
+    def flush_series(self) -> None:
+        """Send every kept point of the time series."""
+        for path in list(self._series or ()):
+            self._send_series(path)
 
     def close(self) -> None:
-        """Flush and detach all sinks (writes the .rrd footer, stops a server). Idempotent."""
+        """Send the kept points, flush and detach all sinks (writes the .rrd footer, stops a server).
+        Idempotent."""
         if not self._closed:
             self._closed = True
+            self.flush_series()
             self.rec.flush()
             self.rec.disconnect()
 
