@@ -143,7 +143,7 @@ class Simulation:
         try:
             self.setup = build_setup(self.scene)
             self.solver = Solver(self.setup)
-            self.measure = Measurements(self.scene, self.solver)
+            self.measure = Measurements(self.scene, self.solver, profiles=self.records.keep)
             if self.topics is None:
                 self.topics = tp.SceneTopics(self.scene)
             self.outputs = Outputs(self.scene, self.out_dir, self.topics, **self._outputs_args)

@@ -173,6 +173,14 @@ def test_force_profile_bins_sum_to_the_resultant_force(dim):
     np.testing.assert_allclose((f * np.diff(m.profile_edges[0])[:, None]).sum(axis=0), force, rtol=1e-12, atol=1e-9)
 
 
+def test_force_profiles_only_where_asked():
+    # A run that streams its records (the messages and the CSV carry the resultants) does not make them.
+    sc, s, m = still_tank(0.025, structures=[BOX])
+    streaming = Measurements(sc, s, profiles=False).sample()
+    assert streaming["structure_profiles"] == {} and list(m.sample()["structure_profiles"]) == ["box"]
+    np.testing.assert_array_equal(streaming["structures"]["box"][0], m.sample()["structures"]["box"][0])
+
+
 @pytest.mark.parametrize("dx", [0.025, 0.0125])
 def test_force_on_a_submerged_box_is_the_weight_of_the_water_above_it(dx):
     # Its sides cancel and its foot, on the bed, is not wetted: F = (0, -rho0 g (H - 0.1) 0.2). The face

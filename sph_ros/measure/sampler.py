@@ -50,8 +50,11 @@ def force_profile(r, fb, edges):
 
 
 class Measurements:
-    def __init__(self, scene, solver):
+    def __init__(self, scene, solver, profiles=True):
+        """profiles: give each structure's force profile in the records (only a caller that keeps the
+        records reads it: the messages and measurements.csv carry the resultants)."""
         self.scene, self.solver = scene, solver
+        self.profiles = profiles
         self.dim = scene.dimensions
         m = scene.measurements
         self.gauges = m.gauges
@@ -238,8 +241,8 @@ class Measurements:
             else:  # DBC: the momentum the water exchanges with the body's particles (_pair_particle_loads)
                 rec.setdefault("structures_pair", {})[st.name] = resultant(
                     *self._pair_particle_loads(STRUCTURE, k, press), self.references[k])
-            edges = self.profile_edges[k]
-            rec["structure_profiles"][st.name] = (self.profile_z[k], force_profile(r, fb, edges))
+            if self.profiles:
+                rec["structure_profiles"][st.name] = (self.profile_z[k], force_profile(r, fb, self.profile_edges[k]))
         for k, wm in enumerate(self.wavemakers):
             force, _ = self.body_loads(PISTON, k, np.zeros(3), press, face)
             rec["wavemakers"][wm.name] = (float(s.disp[k]), float(s.speed[k]), float(force[0]))
