@@ -129,7 +129,7 @@ class RerunLog:
                            rr.TimeColumn(LOG_TIME, timestamp=np.array(log_ns).astype("datetime64[ns]"))],
             columns=rr.Scalars.columns(scalars=per_row.ravel()).partition([per_row.shape[1]] * len(per_row)))
 
-    def flush_series(self) -> None:
+    def _send_all_series(self) -> None:
         """Send every kept point of the time series."""
         for path in list(self._series or ()):
             self._send_series(path)
@@ -139,7 +139,7 @@ class RerunLog:
         Idempotent."""
         if not self._closed:
             self._closed = True
-            self.flush_series()
+            self._send_all_series()
             self.rec.flush()
             self.rec.disconnect()
 
