@@ -143,7 +143,7 @@ class Simulation:
         try:
             self.setup = build_setup(self.scene)
             self.solver = Solver(self.setup)
-            self.measure = Measurements(self.scene, self.solver)
+            self.measure = Measurements(self.scene, self.solver, profiles=self.records.keep)
             if self.topics is None:
                 self.topics = tp.SceneTopics(self.scene)
             self.outputs = Outputs(self.scene, self.out_dir, self.topics, **self._outputs_args)
@@ -225,11 +225,11 @@ class Simulation:
 
     def _send(self, source, t, data):
         """Build the messages of every topic made from `source` (see io.topics), hand each to the node
-        (no-op headless), log and mirror it."""
-        for name, cdr in self.topics.messages(source, t, data):
+        (no-op headless), log it and mirror what it carries."""
+        for name, content, cdr in self.topics.messages(source, t, data):
             if self.publish:
                 self.publish(name, cdr)
-            self.outputs.write(name, t, cdr)
+            self.outputs.write(name, t, cdr, content)
 
     def sample(self):
         rec = self.measure.sample()

@@ -10,9 +10,8 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from sph_ros.io import messages as m
 from sph_ros.io.topics import SERIES_ROOTS
-from sph_ros.io.rerun_log import SOLID_RGB, TIMELINE, RerunLog, colormap
+from sph_ros.io.rerun_log import LOG_TIME, SERIES_BATCH, SOLID_RGB, TIMELINE, RerunLog, colormap
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 
@@ -68,6 +67,37 @@ def test_recording_has_entities_timeline_and_blueprint(tmp_path):
 
 
 @pytest.mark.skipif(not RERUN_CLI.exists(), reason="rerun CLI not installed")
+def series_rows(path):
+    """(entity, sim_time ns, values) of every time-series row of a recording, and the timelines they are on."""
+    rows, timelines = [], set()
+    for c in chunks(path):
+        if c.is_static or c.entity_path == "/particles" or c.entity_path.startswith("/__"):
+            continue
+        timelines.update(c.timeline_names)
+        batch = c.to_record_batch()
+        rows += [(c.entity_path, t, repr(v)) for t, v in zip(batch.column(TIMELINE).cast("int64").to_pylist(),
+                                                             batch.column("Scalars:scalars").to_pylist())]
+    return sorted(rows), timelines
+
+
+def test_a_file_recording_sends_the_rows_that_logging_each_point_makes(tmp_path):
+    """A file-only recording sends its time series SERIES_BATCH points at a time: the same rows (time,
+    values, timelines) as one log() per point, which a live stream keeps."""
+    batched, single = RerunLog(tmp_path / "b.rrd"), RerunLog(tmp_path / "s.rrd")
+    single._series = None
+    for log in (batched, single):
+        for i in range(2 * SERIES_BATCH + 5):
+            t = 0.02 * i + 1e-10 * (i % 7)  # not whole nanoseconds
+            log.scalar(t, "gauges/g1", float("nan") if i == 3 else 0.1 * i)
+            log.scalar(t, "forces/deck/force", [1.0 * i, -2.0, 3.5])
+            if i % 10 == 0:
+                log.scalar(t, "wavemaker/piston/command", np.float64(0.01 * i))
+        log.close()
+    rows, timelines = series_rows(tmp_path / "b.rrd")
+    assert (rows, timelines) == series_rows(tmp_path / "s.rrd")
+    assert len(rows) == 2 * (2 * SERIES_BATCH + 5) + 14 and timelines == {TIMELINE, LOG_TIME}
+
+
 def test_rerun_cli_verifies_recording(tmp_path):
     path = tmp_path / "run.rrd"
     write_recording(path)
@@ -90,7 +120,7 @@ def test_scene_markers_become_static_entities(tmp_path):
                {"ns": "slopes", "id": 0, "kind": "TRIANGLE_LIST", "rgba": (1, 1, 0, 1), "size": (1, 1, 1),
                 "points": [(0, 0, 0), (1, 0, 0), (1, 1, 1)]}]
     with RerunLog(tmp_path / "s.rrd") as log:
-        log.markers(m.decode(m.TYPES["marker_array"], m.marker_array(0.0, "sph_world", markers)).markers)
+        log.markers(markers)
     static = {c.entity_path: c for c in chunks(tmp_path / "s.rrd") if c.is_static}
     assert {"/scene/tank/0", "/scene/structures/0", "/scene/probes/0", "/scene/slopes/0"} <= set(static)
     box = static["/scene/structures/0"].to_record_batch()
