@@ -11,16 +11,23 @@ class Script:
     def __init__(self, spec, depth, g):
         self.kind = spec["kind"]
         self.spec = spec
+        # the numbers as plain floats and tuples, read three times a step (not through the scene's mapping)
+        if self.kind == "sine":
+            self._sine = (float(spec["ramp"]), 0.5 * float(spec["stroke"]), 2 * math.pi / float(spec["period"]))
+        if self.kind == "segments":
+            self._blend = float(spec["blend"])
+            self._segs = tuple((float(g_["cycles"]) * float(g_["period"]), 0.5 * float(g_["stroke"]),
+                                2 * math.pi / float(g_["period"])) for g_ in spec["segments"])
         if self.kind == "solitary":
             self._prepare_solitary(spec, depth, g)
 
     def displacement(self, t):
-        s = self.spec
         if self.kind == "none":
             return 0.0
         if self.kind == "sine":
-            ramp = math.tanh(t / s["ramp"]) if s["ramp"] > 0 else 1.0
-            return ramp * 0.5 * s["stroke"] * math.sin(2 * math.pi * t / s["period"])
+            ramp_time, amplitude, omega = self._sine
+            ramp = math.tanh(t / ramp_time) if ramp_time > 0 else 1.0
+            return ramp * amplitude * math.sin(omega * t)
         if self.kind == "segments":
             return self._segments(t)
         return float(np.interp(t, self._t, self._x))
@@ -33,14 +40,13 @@ class Script:
         """X(t) = sum_k w_k(t) S_k/2 sin(2 pi (t - t_k)/T_k), w_k = [tanh((t-t_k)/tau) - tanh((t-t_k+1)/tau)]/2:
         successive sinusoids of stroke S_k and period T_k for n_k cycles, each switched on and off by a
         tanh window of width tau (seed eqs. 19-22)."""
-        tau = self.spec["blend"]
+        tau = self._blend
         x = 0.0
         t0 = 0.0
-        segs = self.spec["segments"]
-        for seg in segs:
-            t1 = t0 + seg["cycles"] * seg["period"]
+        for duration, amplitude, omega in self._segs:
+            t1 = t0 + duration
             wk = 0.5 * (math.tanh((t - t0) / tau) - math.tanh((t - t1) / tau))
-            x += wk * 0.5 * seg["stroke"] * math.sin(2 * math.pi * (t - t0) / seg["period"])
+            x += wk * amplitude * math.sin(omega * (t - t0))
             t0 = t1
         return x
 
