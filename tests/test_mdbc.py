@@ -3,13 +3,15 @@ over every fluid particle, and the boundary pressures of a tank at rest against 
 
 The reference is written from the paper's equations with numpy (no cell grid, no blocks): the first-
 order corrected system at the ghost node x_g = x_b + 2 d_b n_b, solved with numpy's solver, the value
-extrapolated back to the particle and to its face, floored at rho0; a ghost node whose Shepard sum is
-under the dry share keeps the particle's dynamic density. Agreement to round-off (1e-9 relative).
+extrapolated back to the particle and to its face, floored at rho0, or the Shepard value where the
+system's determinant is under the gate DET_LIMIT; a ghost node whose Shepard sum is under the dry share
+keeps the particle's dynamic density, floored at rho0. Agreement to round-off (1e-9 relative).
 """
 import numpy as np
 import pytest
 
 from sph_ros.core.kernel import KERNELS
+from sph_ros.core.mdbc import DET_LIMIT
 from sph_ros.core.particles import FLUID, WALL
 from sph_ros.core.solver import MDBC_DRY, Solver
 from sph_ros.scene import load_scene
@@ -29,7 +31,7 @@ def _reference(s):
     kern = KERNELS[s.setup.scheme.kernel]
     norm = kern.norm(dim)
     xf, mf, rf, hf = p.pos[:nf], p.mass[:nf], p.rho[:nf], p.h[:nf]
-    rho, face = p.rho[nf:na].copy(), np.full(na - nf, np.nan)
+    rho, face = np.maximum(p.rho[nf:na], s.setup.rho0), np.full(na - nf, np.nan)
     for k, b in enumerate(range(nf, na)):
         xg = p.pos[b] + 2.0 * p.depth[b] * p.normal[b]
         e = xf - xg
@@ -50,12 +52,10 @@ def _reference(s):
         rhs = np.concatenate([[(m * w).sum()], (m[:, None] * grad).sum(axis=0)])
         if a[0, 0] < MDBC_DRY:
             continue
-        try:
+        if abs(np.linalg.det(a)) >= DET_LIMIT:
             sol = np.linalg.solve(a, rhs)
-            if np.linalg.cond(a) > 1e12:
-                raise np.linalg.LinAlgError
             rg, g = sol[0], sol[1:]
-        except np.linalg.LinAlgError:
+        else:
             rg, g = rhs[0] / a[0, 0], np.zeros(dim)
         back = -2.0 * p.depth[b] * p.normal[b] @ g
         rho[k] = max(rg + back, s.setup.rho0)
@@ -74,7 +74,7 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
     wet = np.isfinite(face)
     assert wet.sum() > 20 and (~wet).sum() > 20
     np.testing.assert_array_equal(np.isfinite(s.face_rho[nf:na]), wet)
-    np.testing.assert_allclose(s.p.rho[nf:na][wet], rho[wet], rtol=1e-9)
+    np.testing.assert_allclose(s.p.rho[nf:na], rho, rtol=1e-9)
     np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)
 
 

@@ -8,9 +8,12 @@ fluid around x_g gives the density there and its gradient by a first-order corre
     [sum V W,        sum V (x_j - x_g)^T W      ] [rho_g     ]   [sum m W   ]
     [sum V grad W,   sum V grad W (x_j - x_g)^T ] [grad rho_g] = [sum m grad W]      (V = m/rho),
 
-a (d+1) x (d+1) system solved here by Gauss elimination; where it is near-singular (few fluid
-neighbours) the Shepard value sum m W / sum V W is taken with no gradient, and where the ghost sees
-almost no fluid the particle stays a dynamic (DBC) one. The boundary particle gets the value extrapolated back to
+a (d+1) x (d+1) system solved here by Gauss elimination; where it is ill-conditioned (|det| below
+DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard value
+sum m W / sum V W is taken with no gradient, and where the ghost sees almost no fluid the particle
+stays a dynamic (DBC) one, its density floored at rho0 as well. (Without the gate, the extrapolation
+from a thin layer over the beach of the stability suite's flume gave boundary densities of 2 rho0 and
+shot fluid particles off at 30-260 m/s.) The boundary particle gets the value extrapolated back to
 itself, rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull
 the water: DualSPHysics does the same), and the face the value at the face point x_b + d_b n_b, which
 is what the force on a solid is computed from. Optionally the velocity is extrapolated too: no-slip
@@ -38,6 +41,7 @@ from .neighbours import cell_of
 from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
+DET_LIMIT = 1e-3  # |det| of the ghost's moment matrix below which its Shepard value is taken (DualSPHysics' default)
 BLOCKS = 64  # runs of boundary rows of about equal work, shared between the threads
 _CACHE = {}
 
@@ -45,23 +49,27 @@ _CACHE = {}
 @njit(cache=True, inline="always")
 def _solve(a, b, n):
     """Solve a x = b in place (b gets x) for the leading n x n block by Gauss elimination with partial
-    pivoting; returns False when a pivot is below 1e-12 of the largest diagonal entry (near-singular)."""
+    pivoting; returns det(a), 0.0 when a pivot is below 1e-12 of the largest diagonal entry (then b is
+    left unsolved)."""
     scale = 0.0
     for i in range(n):
         scale = max(scale, abs(a[i, i]))
     if scale == 0.0:
-        return False
+        return 0.0
+    det = 1.0
     for c in range(n):
         p = c
         for r in range(c + 1, n):
             if abs(a[r, c]) > abs(a[p, c]):
                 p = r
         if abs(a[p, c]) < 1e-12 * scale:
-            return False
+            return 0.0
         if p != c:
+            det = -det
             for k in range(n):
                 a[c, k], a[p, k] = a[p, k], a[c, k]
             b[c], b[p] = b[p], b[c]
+        det *= a[c, c]
         for r in range(c + 1, n):
             f = a[r, c] / a[c, c]
             for k in range(c, n):
@@ -72,7 +80,7 @@ def _solve(a, b, n):
         for k in range(c + 1, n):
             s -= a[c, k] * b[k]
         b[c] = s / a[c, c]
-    return True
+    return det
 
 
 
@@ -130,6 +138,7 @@ def _compile(kernel, dim):
                 c0 = cells[i - n_fluid]
                 if c0 < 0:  # no water near the ghost: the particle stays a dynamic one (DBC)
                     face_rho[i] = np.nan
+                    rho[i] = max(rho[i], rho0)  # pushes, never pulls (DualSPHysics floors boundaries so)
                     if velocity_mode > 0:
                         vel[i, :] = 0.0
                         vel[i, 0] = ux
@@ -196,6 +205,7 @@ def _compile(kernel, dim):
                                 v2 += vw * vel[j, 2]
                 if mf * cw * svw < dry_share:  # the Shepard sum sum V W: too little water at the ghost
                     face_rho[i] = np.nan
+                    rho[i] = max(rho[i], rho0)
                     if velocity_mode > 0:
                         vel[i, :] = 0.0
                         vel[i, 0] = ux
@@ -220,7 +230,9 @@ def _compile(kernel, dim):
                     mat[3, 3] = -cg * m22
                     rhs[3] = -cg * u2
                 back = 0.0  # (x_b - x_g) . grad rho = -2 d_b n . grad rho
-                if _solve(mat, rhs, nd):
+                # first-order correction where the moment matrix A_g = m mat is well conditioned, |det A_g|
+                # >= DET_LIMIT, else the Shepard value (English et al. 2022; DualSPHysics' determlimit)
+                if abs(_solve(mat, rhs, nd)) * mf ** nd >= DET_LIMIT:
                     rg = rhs[0]
                     back = -twice * (n0 * rhs[1] + n1 * rhs[2])
                     if three:
