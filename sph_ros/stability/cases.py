@@ -34,7 +34,6 @@ class Case:
     sample_every: float | None = None  # sampling of speed and surface (s)
     checks: tuple = ()  # (row key, upper bound on its absolute value, why that bound)
     known: str = ""  # why a check fails today (the test expects that failure until it is fixed)
-    known_full: str = ""  # why a check fails today at the full suite's resolution only
     full_only: bool = False  # run by the full suite only
 
     def scene_path(self):
@@ -186,20 +185,17 @@ def cases():
                      STABLE, checks=(_hammer(10), NO_LEAK)))
     known_still = {"modern": "spurious speeds reach 1.06% of sqrt(gH) at dx = 2 cm and 1.18% at 1 cm, against the "
                              "1% criterion",
-                   "modern + mDBC": "spurious speeds reach 1.6% of sqrt(gH) at dx = 2 cm and 1.9% at 1 cm, against "
-                                    "the 1% criterion"}
+                   "modern + mDBC": "spurious speeds reach 2.8% of sqrt(gH) at dx = 2 cm and 2.6% at 1 cm, against "
+                                    "the 1% criterion (1.6% and 1.9% before mDBC's determinant gate: it takes the "
+                                    "Shepard value at the tank's corners, where |det A_g| ~ 4e-4)"}
     known_piston = {"modern": "2 fluid particles end up past the piston face by t = 2.2 s in 3 s (dx = 2 cm), 5 in "
                               "the full 10 s; the seed's scheme keeps them out on this row",
                     "modern + mDBC": ""}
-    known_wall = {"modern": "",
-                  "modern + mDBC": "at dx = 1 cm a particle's density leaves the allowed band at t = 0.20 s (CFL 0.3, "
-                                   "the modern profile's); at CFL 0.2 the run goes on, compressed to 0.46 rho0 "
-                                   "against the 0.3 bound; mDBC under a violent impact is not yet robust"}
     for label, extra in (("modern", []), ("modern + mDBC", ["boundary.method=mdbc"])):
         ov = ["physics.profile=modern", *extra]
         rows.append(Case(f"{label}: H = 0.6 m onto a wall", "scheme profiles", "tall_dam_break_wall",
                          f"tall dam break onto a wall under the {label} scheme", STABLE, both=ov,
-                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK), known_full=known_wall[label]))
+                         full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK)))
         rows.append(Case(f"{label}: still water 10 s", "scheme profiles", "still_water",
                          f"0.2 m of still water for 10 s under the {label} scheme", STABLE, both=ov,
                          full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=known_still[label]))
