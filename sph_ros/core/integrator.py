@@ -101,10 +101,11 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
             d2 = 0.0
             for d in range(dim):
                 v = vel[i, d]
+                sv = xsph[i, d]  # read before vel is written: with XSPH off the solver passes vel as xsph
                 base = v if euler else vel_m1[i, d]
                 vel_m1[i, d] = v
                 vel[i, d] = base + two * dt * acc[i, d]
-                x = pos[i, d] + dt * xsph[i, d] + 0.5 * dt * dt * acc[i, d]
+                x = pos[i, d] + dt * sv + 0.5 * dt * dt * acc[i, d]
                 pos[i, d] = x
                 e = x - pos_built[i, d]
                 d2 += e * e
@@ -121,13 +122,13 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
 
 
 @njit(parallel=True, cache=True)
-def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, acc, drho, pos_built, bounds, kind, body,
-                     pos0, disp, speed):
+def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, corr, acc, drho, pos_built, bounds, kind,
+                     body, pos0, disp, speed):
     """First half of the position-Verlet step (drift): saves v^n, rho^n into vel_n, rho_n; then
     x^{n+1/2} = x^n + dt/2 (v^n + XSPH correction), and the state the mid-step rates are evaluated
     with: v* = v^n + dt/2 a, rho^{n+1/2} = rho^n + dt/2 D from the last rates (an O(dt^2) estimate,
     which keeps the step second order). The pistons move to their mid-step state; bounds and the return
-    value as in advance."""
+    value as in advance. With XSPH off (xs False) the correction is zero and corr is not read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -141,7 +142,7 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, a
             for d in range(dim):
                 v = vel[i, d]
                 vel_n[i, d] = v
-                x = pos[i, d] + half * (v + corr[i, d])
+                x = pos[i, d] + half * ((v + corr[i, d]) if xs else v)
                 pos[i, d] = x
                 vel[i, d] = v + half * acc[i, d]
                 e = x - pos_built[i, d]
@@ -157,14 +158,14 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, a
 
 
 @njit(parallel=True, cache=True)
-def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, corr, xsph, acc, drho, pos_built,
+def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, corr, xsph, acc, drho, pos_built,
                           bounds, kind, body, pos0, disp, speed):
     """Second half of the position-Verlet step, from the rates at t^{n+1/2}: v^{n+1} = v^n + dt a,
     rho^{n+1} = rho^n + dt D, x^{n+1} = x^{n+1/2} + dt/2 v^{n+1} + dt/2 (2 k - k_old), with k the XSPH
     correction now (XSPH velocity minus the velocity it was evaluated with) and k_old the one the first
     drift used: x^{n+1} - x^n then holds dt k, the correction at the half step (midpoint rule; with
     k_old alone the step would be first order). corr keeps k for the next drift. Pistons, bounds and the
-    return value as in advance."""
+    return value as in advance. With XSPH off (xs False) k = 0, and neither corr nor xsph is read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -176,11 +177,14 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, co
         for i in range(lo, min(hi, n_fluid)):
             d2 = 0.0
             for d in range(dim):
-                k = xsph[i, d] - vel[i, d]
                 v = vel_n[i, d] + dt * acc[i, d]
+                if xs:
+                    k = xsph[i, d] - vel[i, d]
+                    x = pos[i, d] + half * (v + 2.0 * k - corr[i, d])
+                    corr[i, d] = k
+                else:
+                    x = pos[i, d] + half * v
                 vel[i, d] = v
-                x = pos[i, d] + half * (v + 2.0 * k - corr[i, d])
-                corr[i, d] = k
                 pos[i, d] = x
                 e = x - pos_built[i, d]
                 d2 += e * e

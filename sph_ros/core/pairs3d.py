@@ -128,7 +128,8 @@ def build(scheme):
               acc, drho, xsph, dtmin):
         """P/rho^2 and the sound speed of every active particle (eq. 14), then acc, drho and the XSPH velocity
         of every fluid particle, drho of every boundary particle, and the per-particle time-step bound
-        dtmin; returns the smallest bound of a fluid particle. prm is a Params record (core/scheme.py)."""
+        dtmin; returns the smallest bound of a fluid particle. prm is a Params record (core/scheme.py).
+        With XSPH off xsph is not written: the solver passes the velocities themselves."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return 0.0
         x, v, af, sf = rows_flat(pos), rows_flat(vel), rows_flat(acc), rows_flat(xsph)
@@ -137,7 +138,8 @@ def build(scheme):
             prho2[i], csound[i] = state(rho[i], prm.rho0, prm.b, prm.gamma, prm.c0)
             for d in range(3):
                 acc[i, d] = 0.0
-                xsph[i, d] = 0.0
+                if xs:
+                    xsph[i, d] = 0.0
             drho[i] = 0.0
             dtmin[i] = 0.0  # the largest |mu_ij| until the last pass
         for colour in range(4):
@@ -150,8 +152,9 @@ def build(scheme):
         for i in prange(n_fluid):
             hi = h[i]
             acc[i, 2] -= g
-            for d in range(3):
-                xsph[i, d] = vel[i, d] + eps * xsph[i, d]
+            if xs:
+                for d in range(3):
+                    xsph[i, d] = vel[i, d] + eps * xsph[i, d]
             amag = math.sqrt(acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1] + acc[i, 2] * acc[i, 2])
             dtf = math.sqrt(hi / amag) if amag > 0.0 else 1e30
             dtmin[i] = min(dtf, hi / (csound[i] + dtmin[i]))  # force and CFL-viscous criteria (Monaghan 1992)

@@ -127,7 +127,9 @@ class Solver:
         n, dim = self.p.n, self.dim
         self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n, wide_start=self.ghost is not None)
         self.acc = np.zeros((n, dim))
-        self.xsph = np.zeros((n, dim))
+        # the position velocity V (eq. 16); without XSPH it is the velocity itself, not a copy (the pair
+        # loops then do not write it, and the position updates read it before they write the velocity)
+        self.xsph = np.zeros((n, dim)) if self.setup.scheme.xsph else self.p.vel
         self.drho = np.zeros(n)
         self.prho2 = np.zeros(n)
         self.csound = np.zeros(n)

@@ -93,14 +93,16 @@ class Symplectic:
         n, dim = s.p.n, s.dim
         self.vel_n = np.empty((n, dim))
         self.rho_n = np.empty(n)
-        self.corr = np.zeros((n, dim))  # XSPH correction of the last rates
-        self.carried = (self.vel_n, self.rho_n, self.corr, s.acc, s.drho)
+        self.xs = s.setup.scheme.xsph
+        self.corr = np.zeros((n if self.xs else 0, dim))  # XSPH correction of the last rates (none without XSPH)
+        self.carried = (self.vel_n, self.rho_n) + ((self.corr,) if self.xs else ()) + (s.acc, s.drho)
         self.bound = 0.0
 
     def start(self, s):
         s._rates()
         nf = s.n_fluid
-        self.corr[:nf] = s.xsph[:nf] - s.p.vel[:nf]
+        if self.xs:
+            self.corr[:nf] = s.xsph[:nf] - s.p.vel[:nf]
         self.bound = s.time_step_bound()
 
     def step(self, s):
@@ -108,13 +110,13 @@ class Symplectic:
         dt = s._choose_dt(self.bound)
         s._advance_drives(dt)
         s._keep_list_valid(itg.symplectic_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
-                                                self.rho_n, self.corr, s.acc, s.drho, s.nl.pos_built, s.bounds,
-                                                *s.pistons(half=True)))
+                                                self.rho_n, self.xs, self.corr, s.acc, s.drho, s.nl.pos_built,
+                                                s.bounds, *s.pistons(half=True)))
         s._rates()
         self.bound = s.time_step_bound()
         s._keep_list_valid(itg.symplectic_kick_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
-                                                     self.rho_n, self.corr, s.xsph, s.acc, s.drho, s.nl.pos_built,
-                                                     s.bounds, *s.pistons()))
+                                                     self.rho_n, self.xs, self.corr, s.xsph, s.acc, s.drho,
+                                                     s.nl.pos_built, s.bounds, *s.pistons()))
         return dt
 
 
