@@ -217,10 +217,10 @@ class Solver:
         """The smallest force / viscous bound of the last rates (Monaghan 1992), before the CFL factor."""
         return self.bound
 
-    def _choose_dt(self, bound=None):
+    def _choose_dt(self):
         """The scene's fixed dt, or CFL times the bound of the last rates; a BlowUp if it is not usable."""
         s = self.setup
-        dt = s.dt if s.dt else s.cfl * (self.time_step_bound() if bound is None else bound)
+        dt = s.dt if s.dt else s.cfl * self.time_step_bound()
         if not math.isfinite(dt) or dt <= 0.0:
             raise BlowUp(self.t, self.steps, int(np.argmin(self.dtmin[:self.n_fluid])), "time step", f"dt = {dt}")
         self.dt = dt

@@ -96,24 +96,21 @@ class Symplectic:
         self.xs = s.setup.scheme.xsph
         self.corr = np.zeros((n if self.xs else 0, dim))  # XSPH correction of the last rates (none without XSPH)
         self.carried = (self.vel_n, self.rho_n) + ((self.corr,) if self.xs else ()) + (s.acc, s.drho)
-        self.bound = 0.0
 
     def start(self, s):
         s._rates()
         nf = s.n_fluid
         if self.xs:
             self.corr[:nf] = s.xsph[:nf] - s.p.vel[:nf]
-        self.bound = s.time_step_bound()
 
     def step(self, s):
         p = s.p
-        dt = s._choose_dt(self.bound)
+        dt = s._choose_dt()
         s._advance_drives(dt)
         s._keep_list_valid(itg.symplectic_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
                                                 self.rho_n, self.xs, self.corr, s.acc, s.drho, s.nl.pos_built,
                                                 s.bounds, *s.pistons(half=True)))
         s._rates()
-        self.bound = s.time_step_bound()
         s._keep_list_valid(itg.symplectic_kick_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
                                                      self.rho_n, self.xs, self.corr, s.xsph, s.acc, s.drho,
                                                      s.nl.pos_built, s.bounds, *s.pistons()))
