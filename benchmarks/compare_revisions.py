@@ -9,6 +9,7 @@ summarised at the end. Alternating the trees in one run is what makes the ratio 
 machine: say in your note what else ran.
 """
 import argparse
+import contextlib
 import json
 import os
 import subprocess
@@ -44,6 +45,15 @@ def run(tree, case, steps, out):
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
+@contextlib.contextmanager
+def exported(rev):
+    """A temporary folder holding `git archive REV` of this repository."""
+    with tempfile.TemporaryDirectory() as other:
+        arch = subprocess.run(["git", "-C", str(ROOT), "archive", rev], capture_output=True, check=True).stdout
+        subprocess.run(["tar", "-x", "-C", other], input=arch, check=True)
+        yield Path(other)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("rev")
@@ -54,9 +64,7 @@ def main():
     a = ap.parse_args()
     cases = [(int(d), float(x), int(k)) for d, x, k in (c.split(":") for c in a.cases.split(","))]
     Path(a.out).mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory() as other:
-        arch = subprocess.run(["git", "-C", str(ROOT), "archive", a.rev], capture_output=True, check=True).stdout
-        subprocess.run(["tar", "-x", "-C", other], input=arch, check=True)
+    with exported(a.rev) as other:
         best = {}
         for rnd in range(a.rounds):
             for case in cases:

@@ -13,8 +13,9 @@ import json
 import statistics
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
+
+from compare_revisions import exported  # benchmarks/ is on sys.path when run as a script
 
 ROOT = Path(__file__).resolve().parent.parent
 CHILD = r"""
@@ -53,10 +54,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--set", action="append", default=[], help="a scene override FIELD=VALUE (repeatable)")
     args = ap.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        other = Path(tmp)
-        archive = subprocess.run(["git", "archive", args.rev], cwd=ROOT, capture_output=True, check=True).stdout
-        subprocess.run(["tar", "-x", "-C", str(other)], input=archive, check=True)
+    with exported(args.rev) as other:
         times = {"this": [], args.rev: []}
         trees = {"this": ROOT, args.rev: other}
         for r in range(args.rounds):
