@@ -26,7 +26,7 @@ slopes:
 structures:
   - name: deck
     min: [3.9, 0.45]
-    max: [4.5, 0.475]
+    max: [4.5, 0.5]        # two boundary rows: each face its own (a one-row deck reads no vertical load)
     reference_point: [3.9, 0.45]
 wavemakers:
   - name: piston

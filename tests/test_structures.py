@@ -160,3 +160,58 @@ def test_pair_rates_with_a_cylinder_match_direct_evaluation():
     assert np.abs(s.drho[:nf] - drho[:nf]).max() < 1e-9 * np.abs(drho[:nf]).max()
     assert np.abs(s.xsph[:nf] - xsph[:nf]).max() < 1e-9 * np.abs(xsph[:nf]).max()
     assert np.abs(s.drho[nf:na] - drho[nf:na]).max() < 1e-9 * np.abs(drho[nf:na]).max()
+
+
+BOXES = [  # (min, max, floor): floating and standing, 2D and 3D, extents that are and are not multiples of ds
+    ([0.4, 0.1], [0.6, 0.2], 0.0), ([0.4, 0.0], [0.6, 0.1], 0.0), ([0.0, 0.1], [0.31, 0.163], 0.0),
+    ([0.1, 0.1, 0.1], [0.22, 0.2, 0.3], 0.0), ([0.1, 0.1, 0.0], [0.22, 0.2, 0.3], 0.0)]
+
+
+@pytest.mark.parametrize("lo, hi, floor", BOXES)
+def test_box_boundary_is_one_lattice_with_each_face_area_once(lo, hi, floor):
+    # Every particle lies at least half a pitch inside every face (a particle on a face sits half a spacing
+    # from the water there and kicks it off), no two closer than a pitch, the wetted rows' area vectors add
+    # up to each wetted face's area, and a corner's face point x + d n is the corner (even pitches).
+    ds = 0.025
+    box = {"name": "b", "min": lo, "max": hi}
+    doc = {**TANK3, "structures": [box]} if len(lo) == 3 else {
+        "name": "t2", "dimensions": 2, "resolution": {"dx": ds}, "time": {"t_end": 1.0},
+        "tank": {"min": [0, 0], "max": [1.0, 0.5]}, "fluid": [{"min": [0, 0], "max": [0.3, 0.05]}],
+        "structures": [box], "output": {"mcap": False, "rerun": False}}
+    s = load_scene(doc).structures[0]
+    (pts, nrm, area, depth, vol), = s.boundary(ds, 2, floor)
+    lo, hi = np.array(lo, float), np.array(hi, float)
+    pitch = (hi - lo) / np.maximum(np.rint((hi - lo) / ds), 1)
+    assert np.all(pts >= lo + 0.5 * pitch - 1e-12) and np.all(pts <= hi - 0.5 * pitch + 1e-12)
+    gaps = np.linalg.norm(pts[:, None] - pts[None], axis=-1) + np.eye(len(pts))
+    assert gaps.min() >= pitch.min() - 1e-12
+    np.testing.assert_allclose(vol, np.prod(pitch))
+    vec = area[:, None] * nrm
+    dim = len(lo)
+    for d in range(dim):
+        across = np.prod(np.delete(hi - lo, d))
+        assert vec[:, d][vec[:, d] > 0].sum() == pytest.approx(across)
+        standing = d == dim - 1 and lo[d] <= floor + ds
+        assert -vec[:, d][vec[:, d] < 0].sum() == pytest.approx(0.0 if standing else across)
+    corner = np.argmin(np.linalg.norm(pts - hi, axis=1))  # the particle at the top corner (a vertex in 3D)
+    face_point = pts[corner] + depth[corner] * nrm[corner]
+    if np.allclose(pitch, pitch[0]):  # even pitches: the normal is the diagonal, the face point the corner
+        np.testing.assert_allclose(face_point, hi)
+    else:  # the area-weighted normal: the face point is where it has left the solid through every face
+        assert np.all(face_point >= hi - 1e-12) and np.isclose(face_point - hi, 0.0).any()
+
+
+@pytest.mark.parametrize("profile", ["seed", "modern"])
+def test_water_around_a_submerged_box_starts_at_rest(profile):
+    # Hydrostatic start (seed eq. 17) around a box on the bed: the water at its faces and corners must
+    # not be kicked off. In equilibrium the net acceleration is zero; the even lattice's set-up error
+    # is a few % of g (docs/validation.md), so after one step every fluid particle must have gained less
+    # than 0.3 g dt of speed (a particle half a spacing from a boundary particle got ~10 g).
+    sc = load_scene("sph_ros/validation/scenes/hydrostatic_2d.yaml", [f"physics.profile={profile}"])
+    s = Solver(build_setup(sc))
+    s.step()
+    fluid = s.p.kind[:s.n_active] == FLUID
+    near_box = fluid & (np.abs(s.p.pos[:s.n_active, 0] - 0.5) < 0.2) & (s.p.pos[:s.n_active, 1] < 0.2)
+    speed = np.linalg.norm(s.p.vel[:s.n_active][near_box], axis=1)
+    assert near_box.sum() > 20
+    assert speed.max() < 0.3 * 9.81 * s.t

@@ -93,7 +93,7 @@ def test_static_transforms_and_markers(scene):
                                          "wavemakers"}
     assert all(mk.header.frame_id == "tank1/sph_world" for mk in markers)
     deck = next(mk for mk in markers if mk.ns == "structures")
-    assert (deck.pose.position.x, deck.pose.position.z) == pytest.approx((4.2, 0.4625))
-    assert (deck.scale.x, deck.scale.z) == pytest.approx((0.6, 0.025))
+    assert (deck.pose.position.x, deck.pose.position.z) == pytest.approx((4.2, 0.475))
+    assert (deck.scale.x, deck.scale.z) == pytest.approx((0.6, 0.05))
     gauges = next(mk for mk in markers if mk.ns == "gauges")
     assert len(gauges.points) == 2 * len(scene["measurements"]["gauges"])

@@ -30,6 +30,10 @@ class UnstableDtWarning(UserWarning):
     """A fixed dt above the stability limit, run anyway because the scene allows it explicitly."""
 
 
+class ThinStructureWarning(UserWarning):
+    """A box one boundary row thick between two wetted faces: its force reads no load across it."""
+
+
 def check_geometry(scene, max_memory=None):
     """Return a list of (field, message); empty when the scene is consistent and affordable."""
     problems = []
@@ -112,6 +116,7 @@ def _structures(scene, dlo, dhi, problems):
             if np.any(np.array(s.max) <= np.array(s.min)):
                 problems.append((f"{f}.max", f"{s.max} must exceed {f}.min {s.min} on every axis"))
                 continue
+            _thin_box(s, f, ds, scene.tank.min[-1])
         slo, shi = s.bbox()
         if np.any(slo < dlo - EPS) or np.any(shi > dhi + EPS):
             problems.append((f, f"{s.kind} {slo.tolist()}..{shi.tolist()} lies outside the domain "
@@ -121,6 +126,18 @@ def _structures(scene, dlo, dhi, problems):
             if overlap(s, other):
                 problems.append((f, f"'{s.name}' overlaps structures[{j}] '{other.name}'"))
         ok.append((i, s))
+
+
+def _thin_box(s, f, ds, floor):
+    """Warn when a box is a single row of boundary particles between two wetted faces (a thin deck): the
+    row's two area vectors cancel (scene/structures.py), so its force reads no load across it."""
+    sds = s.spacing(ds)
+    for d, e in enumerate(np.subtract(s.max, s.min)):
+        standing = d == len(s.min) - 1 and s.min[d] <= floor + sds
+        if not standing and round(e / sds) < 2:
+            warnings.warn(f"{f} '{s.name}' is one boundary row thick along {'xyz'[d] if len(s.min) == 3 else 'xz'[d]} "
+                          f"({e:g} m at spacing {sds:g} m): its force reads no load across it; make it at least "
+                          f"{1.5 * sds:g} m thick or give it dx <= {e / 2:g}", ThinStructureWarning, stacklevel=4)
 
 
 def _unique_names(scene, problems):

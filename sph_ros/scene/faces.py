@@ -37,20 +37,28 @@ def face(origin, tangents, extents, normal, ds, layers):
     return np.concatenate(pts), np.concatenate(nrm), np.concatenate(area), np.concatenate(depth)
 
 
-def dedupe(pts, nrm, area, depth, ds):
+def dedupe(pts, nrm, area, depth, vol, ds):
     """Merge points that fall within the same ds/2 cell (corners of meeting faces): the first one keeps
     its place, and the tributary area vectors A n of the merged points add up, so a corner cell shared
     by two wetted faces carries the area of both (the force sum -P A n then counts each face once). A
-    merged point keeps the depth of the first."""
+    merged wetted point's depth is its distance along the merged normal n to the solid's surface,
+    max_k d_k / (n . n_k) over its faces (a convex corner's: the distance to the corner, d sqrt(2) for two
+    faces at a right angle), so that its face point x + d n is the corner and its mDBC ghost the mirror
+    image through it; any other merged point keeps the depth of the first, and each its volume."""
     if not len(pts):
-        return pts, nrm, area, depth
+        return pts, nrm, area, depth, vol
     key = np.floor(pts / (0.5 * ds) + 0.5).astype(np.int64)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     vec = np.zeros((len(first), pts.shape[1]))
     np.add.at(vec, inv.ravel(), area[:, None] * nrm)
     a = np.linalg.norm(vec, axis=1)
     n = np.where(a[:, None] > 0, vec / np.where(a > 0, a, 1.0)[:, None], nrm[first])
+    wet = area > 0
+    reach = np.zeros(len(first))  # max_k d_k / (n . n_k) over each merged point's wetted faces
+    cos = np.einsum("ij,ij->i", n[inv.ravel()], nrm)
+    np.maximum.at(reach, inv.ravel()[wet], depth[wet] / np.maximum(cos[wet], 1e-6))
+    d = np.where(reach > 0, reach, depth[first])
     order = np.argsort(first)
-    return pts[first][order], n[order], a[order], depth[first][order]
+    return pts[first][order], n[order], a[order], d[order], vol[first][order]
 
 

@@ -1,10 +1,12 @@
 """Turn a validated scene into particles: water lattices, tank walls, slopes, structures, pistons.
 
-Boundary particles are laid in `boundary_layers` rows ds apart behind each wetted face, every other
-row shifted ds/2 along the wall (the staggered rows of SPHysics' dynamic boundaries), the first row
-ds/2 behind the face: water laid dx/2 in front of it then starts (dx + ds)/2 from the boundary, and
-the boundary has the fluid's number density. Each carries
-the unit normal pointing into the fluid and, on the wetted row, its tributary area.
+Walls, slopes and pistons are laid in `boundary_layers` rows ds apart behind each wetted face, every
+other row shifted ds/2 along the wall (the staggered rows of SPHysics' dynamic boundaries), the first
+row ds/2 behind the face: water laid dx/2 in front of it then starts (dx + ds)/2 from the boundary, and
+the boundary has the fluid's number density. A box structure is its own lattice within those rows of
+its faces (scene/structures.py), so that its edges and corners carry no stray or overlapping rows. Each
+particle carries the unit normal pointing into the fluid, its depth behind the face and, on the wetted
+row, its tributary area.
 """
 import math
 
@@ -29,12 +31,15 @@ class _Builder:
         self.dim = scene.dimensions
         self.dx, self.ds, self.h, self.hb, self.layers = spacing(scene)
         self.lo, self.hi = tank_box(scene)
-        self.parts = []  # (points, normals, areas, depths behind the face, kind, body, spacing, relax)
+        self.parts = []  # (points, normals, areas, depths behind the face, volumes, kind, body, spacing, relax)
 
     def add(self, faces, kind, body=-1, ds=None, relax=False):
+        """faces: (points, normals, areas, depths[, volumes]); a particle's volume (its mass / rho0) is
+        ds^d unless its face gives it (a box's lattice: the product of its pitches)."""
         ds = ds or self.ds
-        p, n, a, d = (np.concatenate(x) for x in zip(*faces))
-        self.parts.append((*_dedupe(p, n, a, d, ds=ds), kind, body, ds, relax))
+        vol = np.concatenate([f[4] if len(f) > 4 else np.full(len(f[0]), ds ** self.dim) for f in faces])
+        p, n, a, d = (np.concatenate(x) for x in zip(*(f[:4] for f in faces)))
+        self.parts.append((*_dedupe(p, n, a, d, vol, ds=ds), kind, body, ds, relax))
 
     def faces_2d(self, a, b, normal, ds, extend=0.0):
         """A segment from a to b (2D) with its normal, extended by `extend` at both ends."""
@@ -132,17 +137,18 @@ def build_setup(scene):
     b = c0 * c0 * rho0 / gamma
     groups = []
     fl = bld.fluid()
-    groups.append((fl, np.zeros_like(fl), np.zeros(len(fl)), np.zeros(len(fl)), FLUID, -1, bld.dx, False))
+    groups.append((fl, np.zeros_like(fl), np.zeros(len(fl)), np.zeros(len(fl)), np.full(len(fl), bld.dx ** dim), FLUID,
+                   -1, bld.dx, False))
     groups += bld.parts
     sets = []
-    for pts, nrm, area, behind, kind, body, ds, relax in groups:
+    for pts, nrm, area, behind, vol, kind, body, ds, relax in groups:
         n = len(pts)
         depth = np.maximum(bld.surface_above(pts) - pts[:, -1], 0.0)
         h = bld.h if kind == FLUID else boundary_h(scene, ds)
         sets.append(ParticleSet(
             pos=pts.astype(np.float64), vel=np.zeros((n, dim)),
             rho=hydrostatic_density(depth, rho0, g, b, gamma) if g > 0 else np.full(n, rho0),
-            mass=np.full(n, rho0 * (bld.dx if kind == FLUID else ds) ** dim), h=np.full(n, h),
+            mass=rho0 * vol, h=np.full(n, h),
             kind=np.full(n, kind, np.int8), body=np.full(n, body, np.int32), normal=nrm.astype(np.float64),
             area=area.astype(np.float64), depth=behind.astype(np.float64), relax=np.full(n, 1 if relax else 0, np.int8),
             pos0=pts.astype(np.float64), pid=np.zeros(n, np.int64)))

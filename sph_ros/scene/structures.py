@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .faces import face, lattice
+from .faces import lattice
 
 CYLINDER_SIDES = 32  # sides of the polygon the penetration guard uses for a cylinder (inscribed)
 
@@ -85,27 +85,52 @@ class BoxGeometry(StructureGeometry):
                                                                           for d in range(len(lo))]
 
     def boundary(self, ds, layers, floor):
-        """Every face in rows behind it, the foot left out when it stands on the floor (not wetted)."""
+        """The box's own lattice (pitch e / round(e / ds) along each axis, half a pitch in from every face)
+        within `layers` rows of a wetted face, or all of it when filled; the foot is not a wetted face
+        when it stands on the floor. One lattice for every face, so the rows of two faces meet at an edge
+        or a corner as they do along a face (rows laid face by face, staggered, overlapped there, and the
+        end of a staggered row sat on the next face, half a spacing from its water). A particle's normal
+        is that of its nearest wetted face (in rows; the normalised sum of the nearest ones where faces
+        tie, at an edge or a corner), its depth the distance along that normal to the surface,
+        max_k d_k / (n . n_k) over the tied faces (the distance to the corner there, so that mDBC
+        mirrors its ghost node through the corner), its area the tributary area of each wetted face it
+        is on the wetted row of (both, at a corner: an area vector), its volume (mass / rho0) the product
+        of the pitches. A box one row thin between two wetted faces (a deck one spacing thick) has
+        a single row, whose two faces' area vectors cancel: it gets no load across its thickness (give it
+        its own `dx` of half its thickness or less). Inside the rows (filled boxes): no normal, no depth."""
         lo, hi = self.bbox()
         dim = len(lo)
-        faces = []
-        for ax in range(dim):
-            others = [d for d in range(dim) if d != ax]
-            tangents = [np.eye(dim)[d] for d in others]
-            extents = [hi[d] - lo[d] for d in others]
-            for side, normal_sign in ((lo, -1.0), (hi, 1.0)):
-                if ax == dim - 1 and normal_sign < 0 and lo[ax] <= floor + ds:
-                    continue  # face resting on the tank floor: not wetted
-                origin = lo.copy()
-                origin[ax] = side[ax]
-                n = normal_sign * np.eye(dim)[ax]
-                pts, nrm, area, depth = face(origin, tangents, extents, n, ds, layers)
-                inside = np.all((pts >= lo - 1e-9) & (pts <= hi + 1e-9), axis=1)
-                faces.append((pts[inside], nrm[inside], area[inside], depth[inside]))
-        if not self.hollow:
-            core = lattice(lo + 0.5 * ds * layers, hi - 0.5 * ds * layers, ds, False)
-            faces.append((core, np.zeros_like(core), np.zeros(len(core)), np.zeros(len(core))))
-        return faces
+        wetted = [(d, sign) for d in range(dim) for sign in (-1.0, 1.0)
+                  if not (d == dim - 1 and sign < 0 and lo[d] <= floor + ds)]
+        counts = np.maximum(np.rint((hi - lo) / ds).astype(int), 1)
+        pitch = (hi - lo) / counts
+        axes = [lo[d] + pitch[d] * (0.5 + np.arange(counts[d])) for d in range(dim)]
+        pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
+        vol = np.full(len(pts), float(np.prod(pitch)))  # each particle's share of the box
+        if not wetted:
+            return [(pts, np.zeros_like(pts), np.zeros(len(pts)), np.zeros(len(pts)), vol)]
+        behind = np.stack([hi[d] - pts[:, d] if sign > 0 else pts[:, d] - lo[d] for d, sign in wetted], axis=1)
+        row = np.rint(behind / pitch[[d for d, _ in wetted]] - 0.5).astype(int)
+        first = row.min(axis=1)
+        shell = first < layers
+        keep = shell | (not self.hollow)
+        pts, behind, row, first, shell = pts[keep], behind[keep], row[keep], first[keep], shell[keep]
+        normals = np.array([sign * np.eye(dim)[d] for d, sign in wetted])
+        tie = (row == first[:, None]) & shell[:, None]
+        faces_area = np.array([np.prod(np.delete(pitch, d)) for d, _ in wetted])
+        vec = (tie & (first[:, None] == 0)) * faces_area  # area of each wetted face a particle carries
+        area_vec = vec @ normals
+        area = np.linalg.norm(area_vec, axis=1)
+        nrm = tie @ normals
+        size = np.linalg.norm(nrm, axis=1)
+        # the middle row between two opposite faces (an odd count) sums to nothing: the first face's normal
+        single = normals[np.argmax(tie, axis=1)] * shell[:, None]
+        nrm = np.where((size > 0.5)[:, None], nrm / np.maximum(size, 0.5)[:, None], single)
+        nrm = np.where(area[:, None] > 0, area_vec / np.where(area > 0, area, 1.0)[:, None], nrm)
+        cos = nrm @ normals.T
+        ahead = tie & (cos > 1e-6)  # the tied faces the normal leaves by
+        depth = np.where(ahead, behind / np.where(ahead, cos, 1.0), 0.0).max(axis=1)
+        return [(pts, nrm, area, depth, vol[keep])]
 
 
 class CylinderGeometry(StructureGeometry):

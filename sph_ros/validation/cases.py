@@ -148,10 +148,22 @@ def _overtoppings(x):
     return list(zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]))
 
 
+def _median3(x):
+    """Running median of three samples (the ends and samples beside a NaN kept): removes a front track's
+    one-sample dips, where its leading particle drops below the deck's top for one sample."""
+    y = x.copy()
+    if len(x) > 2:
+        mid = np.median(np.stack([x[:-2], x[1:-1], x[2:]]), axis=0)
+        y[1:-1] = np.where(np.isfinite(mid), mid, x[1:-1])
+    return y
+
+
 def _passages(x, x1):
     """(start, end) indices of each advance of the front across x1: end is where it first passes x1,
-    start where its rise began (walking back while the front was lower the step before). A slug that
-    lingers on the deck, or spray thrown over it, does not merge with the wave that follows."""
+    start where its rise began (walking back while the front, one-sample dips removed, was lower the
+    step before). A slug that lingers on the deck, or spray thrown over it, does not merge with the
+    wave that follows."""
+    x = _median3(np.asarray(x, float))
     out = []
     for k in range(1, len(x)):
         if np.isfinite(x[k]) and x[k] > x1 and not (np.isfinite(x[k - 1]) and x[k - 1] > x1):
