@@ -4,7 +4,7 @@ nothing but SceneError comes out of load_scene, and an accepted name is a valid 
 import copy
 
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from sph_ros.scene import SceneError, load_scene
@@ -49,6 +49,7 @@ def test_random_documents(doc):
 
 @FUZZ
 @given(st.lists(st.tuples(st.sampled_from(PATHS), VALUES), min_size=1, max_size=4))
+@example(edits=[(("resolution", "dx"), "0\x1f")])  # str.strip() took the control character, float() did not
 def test_valid_scene_with_random_fields(edits):
     doc = copy.deepcopy(BASE)
     for path, value in edits:

@@ -3,10 +3,12 @@ answer bbox, contains, surface, volume, planes and boundary the same way, the pa
 penetration guard use them, and the solver's pair loop with a cylinder agrees with a direct O(N^2)
 evaluation (as tests/test_core_pairs.py does for the tank)."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import sph_ros
 from sph_ros.core.particles import FLUID, STRUCTURE
 from sph_ros.core.solver import Solver
 from sph_ros.scene import SceneError, load_scene
@@ -207,7 +209,8 @@ def test_water_around_a_submerged_box_starts_at_rest(profile):
     # not be kicked off. In equilibrium the net acceleration is zero; the even lattice's set-up error
     # is a few % of g (docs/validation.md), so after one step every fluid particle must have gained less
     # than 0.3 g dt of speed (a particle half a spacing from a boundary particle got ~10 g).
-    sc = load_scene("sph_ros/validation/scenes/hydrostatic_2d.yaml", [f"physics.profile={profile}"])
+    sc = load_scene(Path(sph_ros.__file__).parent / "validation" / "scenes" / "hydrostatic_2d.yaml",
+                    [f"physics.profile={profile}"])
     s = Solver(build_setup(sc))
     s.step()
     fluid = s.p.kind[:s.n_active] == FLUID

@@ -263,8 +263,10 @@ def number(v):
             return float(v)
         except OverflowError:  # an int beyond the float range
             return math.inf if v > 0 else -math.inf
-    if isinstance(v, str) and len(v) < 64 and _FLOAT.fullmatch(v.strip()):
-        return float(v)
+    if isinstance(v, str) and len(v) < 64:
+        text = v.strip(" \t\r\n")  # YAML's own blanks only: str.strip() also takes '\x1f', which float() refuses
+        if _FLOAT.fullmatch(text):
+            return float(text)
     return None
 
 

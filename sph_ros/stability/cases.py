@@ -147,10 +147,11 @@ def cases():
                          f"waves of amplitude ~ depth slamming a 2 cm deck 2 cm above still water, deck density "
                          f"relaxation (seed eq. 18) {on}", STABLE, quick=["time.t_end=3.0"], both=[deck % relax],
                          checks=(("penetrations_deck", "<", 1, "no fluid particle passes into the deck"),),
-                         known=("the 2 cm deck is a single row of boundary particles at dx = 2 cm, and 2-3 slamming "
-                                "particles get past its front end by t = 3 s (x = 1.20-1.21 m); it held only while each "
-                                "end carried a stray particle on the deck's top face (the end face's staggered second "
-                                "row, gone since a box's particles are one lattice)") if relax == "false" else
+                         known=("the 2 cm deck is a single row of boundary particles at dx = 2 cm, and 2-3 "
+                                "slamming particles get past its front end by t = 3 s (x = 1.20-1.21 m); it held "
+                                "only while each end carried a stray particle on the deck's top face (the end "
+                                "face's staggered second row, gone since a box's particles are one lattice)")
+                         if relax == "false" else
                          "the 2 cm deck is a single row of boundary particles at dx = 2 cm and slamming waves push "
                          "particles into it; relaxed to the density of the water around it, it pushes back no harder "
                          "than water, and more get in"))
