@@ -1,5 +1,7 @@
 """Particle layouts shared by every solid: a lattice filling a box, the rows of a flat face, and the
 merge of points that meet at corners (scene/geometry.py and scene/structures.py use them)."""
+import math
+
 import numpy as np
 
 
@@ -17,22 +19,26 @@ def lattice(lo, hi, dx, staggered):
     return pts
 
 
-def face(origin, tangents, extents, normal, ds, layers):
-    """Particles of a flat face: cell centres of a grid of pitch ~ds spanning `extents` along
-    `tangents` from `origin`, in rows behind the face (against `normal`). Returns (points, normals,
+def face(origin, tangents, extents, normal, ds, layers, staggered=True):
+    """Particles of a flat face: cell centres of a grid of pitch ds from `origin` along `tangents`,
+    covering `extents` (the last cell may reach past the end by less than ds), in rows behind the face
+    (against `normal`); `staggered` shifts every other row by half a pitch (SPHysics' layout), else the
+    rows are one lattice. The pitch is ds itself, not the extent cut into equal parts: a wall's particles
+    have the fluid's spacing, so its boundary is as dense as the water (a tank 0.35 m tall at 2 cm cut
+    into 18 rows had its side walls 2.8 % denser, and they pushed the water beside them at ~0.1 g at
+    rest), and a wall starting where the water's lattice starts continues it. Returns (points, normals,
     areas, depths): the area is the tributary area on the wetted row (0 behind it), the depth the
     distance behind the face, (k + 1/2) ds for row k (mDBC mirrors its ghost node across the face)."""
-    counts = [max(1, int(round(e / ds))) for e in extents]
-    pitch = [e / n if e > 0 else ds for e, n in zip(extents, counts)]
-    grids = [(np.arange(n) + 0.5) * d for n, d in zip(counts, pitch)]
+    counts = [max(1, math.ceil(e / ds - 1e-9)) for e in extents]
+    grids = [(np.arange(n) + 0.5) * ds for n in counts]
     uv = np.stack(np.meshgrid(*grids, indexing="ij"), axis=-1).reshape(-1, len(grids))
     pts, nrm, area, depth = [], [], [], []
     for k in range(layers):
-        shift = (k % 2) * 0.5 * np.asarray(pitch)
+        shift = (k % 2) * 0.5 * ds if staggered else 0.0
         p = origin + (uv + shift) @ np.asarray(tangents) - (ds * (k + 0.5)) * np.asarray(normal)
         pts.append(p)
         nrm.append(np.tile(normal, (len(p), 1)))
-        area.append(np.full(len(p), float(np.prod(pitch)) if k == 0 else 0.0))
+        area.append(np.full(len(p), ds ** len(grids) if k == 0 else 0.0))
         depth.append(np.full(len(p), ds * (k + 0.5)))
     return np.concatenate(pts), np.concatenate(nrm), np.concatenate(area), np.concatenate(depth)
 

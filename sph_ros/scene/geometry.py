@@ -1,9 +1,11 @@
 """Turn a validated scene into particles: water lattices, tank walls, slopes, structures, pistons.
 
-Walls, slopes and pistons are laid in `boundary_layers` rows ds apart behind each wetted face, every
-other row shifted ds/2 along the wall (the staggered rows of SPHysics' dynamic boundaries), the first
-row ds/2 behind the face: water laid dx/2 in front of it then starts (dx + ds)/2 from the boundary, and
-the boundary has the fluid's number density. A box structure is its own lattice within those rows of
+Walls, slopes and pistons are laid in `boundary_layers` rows ds apart behind each wetted face, at pitch
+ds along it, the first row ds/2 behind the face: water laid dx/2 in front of it then starts (dx + ds)/2
+from the boundary, and the boundary has the fluid's number density. `boundary.layout: staggered` (the
+seed profile's) shifts every other row ds/2 along the wall, as SPHysics' dynamic boundaries do;
+`lattice` (the modern profile's, as DualSPHysics lays boundaries) keeps the rows on one lattice, which
+with ds = dx is the water's own, continued through the wall. A box structure is its own lattice within those rows of
 its faces (scene/structures.py), so that its edges and corners carry no stray or overlapping rows. Each
 particle carries the unit normal pointing into the fluid, its depth behind the face and, on the wetted
 row, its tributary area.
@@ -30,6 +32,7 @@ class _Builder:
         self.scene = scene
         self.dim = scene.dimensions
         self.dx, self.ds, self.h, self.hb, self.layers = spacing(scene)
+        self.staggered = scene.boundary.layout == "staggered"
         self.lo, self.hi = tank_box(scene)
         self.parts = []  # (points, normals, areas, depths behind the face, volumes, kind, body, spacing, relax)
 
@@ -46,7 +49,7 @@ class _Builder:
         a, b = np.asarray(a, float), np.asarray(b, float)
         t = (b - a) / np.linalg.norm(b - a)
         return _face(a - extend * t, [t], [np.linalg.norm(b - a) + 2 * extend], np.asarray(normal, float), ds,
-                     self.layers)
+                     self.layers, self.staggered)
 
     def tank(self):
         lo, hi, ds, L = self.lo, self.hi, self.ds, self.layers
@@ -68,7 +71,8 @@ class _Builder:
                     "right": (np.array([hi[0], lo[1], lo[2]]) - ext * Y, [Y, Z], [e[1] + 2 * ext, e[2]], -X),
                     "front": (lo, [X, Z], [e[0], e[2]], Y),
                     "back": (np.array([lo[0], hi[1], lo[2]]), [X, Z], [e[0], e[2]], -Y)}
-            faces = [_face(o, t, x, n, ds, self.layers) for w, (o, t, x, n) in spec.items() if w in walls]
+            faces = [_face(o, t, x, n, ds, self.layers, self.staggered) for w, (o, t, x, n) in spec.items()
+                     if w in walls]
         if faces:
             self.add(faces, WALL)
 
@@ -85,7 +89,7 @@ class _Builder:
                 tx = np.array([t[0], 0.0, t[1]])
                 n3 = np.array([n[0], 0.0, n[1]])
                 self.add([_face(origin, [tx, np.array([0, 1.0, 0])], [np.linalg.norm(b - a), y1 - y0], n3,
-                                self.ds, self.layers)], WALL)
+                                self.ds, self.layers, self.staggered)], WALL)
 
     def structures(self):
         for k, s in enumerate(self.scene.structures):
@@ -105,7 +109,7 @@ class _Builder:
                 Y, Z = np.eye(3)[1], np.eye(3)[2]
                 o = np.array([x, self.lo[1], floor - below])
                 e = self.hi - self.lo
-                face = _face(o, [Y, Z], [e[1], e[2] + below], np.eye(3)[0], self.ds, self.layers)
+                face = _face(o, [Y, Z], [e[1], e[2] + below], np.eye(3)[0], self.ds, self.layers, self.staggered)
             pts, nrm, area, depth = face
             self.add([(pts, nrm, np.where(pts[:, -1] > floor, area, 0.0), depth)], PISTON, k)
 

@@ -10,7 +10,10 @@
   Its variable step takes CFL 0.3 where the seed's takes 0.2: the quick validation's errors are the
   same at 0.2, 0.3 and 0.4 (docs/validation.md), and 0.3 is the largest at which the stability
   suite's modern rows run as at 0.2 (at 0.4 mDBC's impact onto a wall is caught). With
-  `time.integrator: verlet` it is capped at 0.2 (apply_profile).
+  `time.integrator: verlet` it is capped at 0.2 (apply_profile). Its walls are one lattice
+  (`boundary.layout: lattice`, as DualSPHysics lays them) where the seed's are SPHysics' staggered rows:
+  still water (the stability suite's row) then stays within 0.53 % of sqrt(g H) in 10 s, against
+  0.83 % with staggered rows (docs/stability.md).
 
 A field set in the scene (or by an override) wins over its profile.
 """
@@ -24,7 +27,8 @@ PROFILES = {
              ("physics", "xsph_eps"): 0.5,
              ("time", "integrator"): "predictor_corrector",
              ("time", "cfl"): 0.2,
-             ("boundary", "method"): "dbc"},
+             ("boundary", "method"): "dbc",
+             ("boundary", "layout"): "staggered"},
     "modern": {("resolution", "kernel"): "wendland_c2",
                ("resolution", "h_over_dx"): 1.414,
                ("physics", "density_diffusion"): 0.1,
@@ -32,7 +36,8 @@ PROFILES = {
                ("physics", "xsph_eps"): 0.0,
                ("time", "integrator"): "symplectic",
                ("time", "cfl"): 0.3,
-               ("boundary", "method"): "dbc"},
+               ("boundary", "method"): "dbc",
+               ("boundary", "layout"): "lattice"},
 }
 PROFILE_NAMES = tuple(PROFILES)
 

@@ -34,7 +34,12 @@ class Case:
     sample_every: float | None = None  # sampling of speed and surface (s)
     checks: tuple = ()  # (row key, upper bound on its absolute value, why that bound)
     known: str = ""  # why a check fails today (the test expects that failure until it is fixed)
+    known_full: str = ""  # why a check fails today in the full suite only (its finer resolution)
     full_only: bool = False  # run by the full suite only
+
+    def known_in(self, quick):
+        """The known failure of this row in the quick or the full suite ("" if none)."""
+        return self.known or ("" if quick else self.known_full)
 
     def scene_path(self):
         return SCENES / f"{self.scene}.yaml"
@@ -171,12 +176,14 @@ def cases():
                      "commands", STABLE, both=["wavemakers[0].script={kind: none}"], control=at_limits(),
                      checks=(("commands_rejected", ">", 0, "out-of-range, inf and NaN set-points are refused"),
                              NO_LEAK), known=PISTON_LEAK))
-    speed_known = ("spurious speeds reach 1.4-1.8% of sqrt(gH) (dx = 20, 12.5 and 10 mm; not less when finer): a "
-                   "few particles near the walls in the first 0.1 s, later in the interior, as the lattice "
-                   "rearranges")
+    speed_known = ("under the seed's staggered wall rows spurious speeds reach 1.2% of sqrt(gH) at dx = 2 cm and "
+                   "1.6% at 1 cm with this density diffusion (0.9% and 0.35% with the walls one lattice, "
+                   "boundary.layout: lattice, as the modern profile lays them)")
     rows.append(Case("still water 10 s", "long rest", "still_water",
                      "0.2 m of still water for 10 s: speed < 1% sqrt(gH), surface fixed", STABLE,
-                     full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=speed_known))
+                     full=["resolution.dx=0.01"], sample_every=0.01, checks=rest,
+                     known_full="under the seed's staggered wall rows spurious speeds reach 1.8% of sqrt(gH) at "
+                                "dx = 1 cm (0.98% at 2 cm, since the walls have the water's spacing)"))
     for d in ("fourtakas", "molteni"):
         rows.append(Case(f"still water, delta-SPH {d}", "long rest", "still_water",
                          f"still water with {d} density diffusion, delta = 0.1", STABLE,
@@ -187,10 +194,10 @@ def cases():
                          both=["physics.density_diffusion=0.1", f"physics.diffusion_variant={d}"]))
     rows.append(Case("1 cm wet bed", "thin layers", "wet_bed", "column onto a 1 cm wet bed, two particles deep",
                      STABLE, checks=(_hammer(10), NO_LEAK)))
-    known_still = {"modern": "spurious speeds reach 1.06% of sqrt(gH) at dx = 2 cm and 1.18% at 1 cm, against the "
-                             "1% criterion",
-                   "modern + mDBC": "spurious speeds reach 2.8% of sqrt(gH) at dx = 2 cm and 2.6% at 1 cm, against "
-                                    "the 1% criterion (1.6% and 1.9% before mDBC's determinant gate: it takes the "
+    known_still = {"modern": "",
+                   "modern + mDBC": "spurious speeds reach 4.2% of sqrt(gH) at dx = 2 cm and 2.6% at 1 cm, against "
+                                    "the 1% criterion (2.8% at 2 cm while the side walls' rows were fitted to the "
+                                    "tank's height; 1.6% and 1.9% before mDBC's determinant gate: it takes the "
                                     "Shepard value at the tank's corners, where |det A_g| ~ 4e-4)"}
     known_piston = {"modern": "2 fluid particles end up past the piston face by t = 2.2 s in 3 s (dx = 2 cm), 5 in "
                               "the full 10 s; the seed's scheme keeps them out on this row",

@@ -25,7 +25,7 @@ def run_case(case, quick):
     """Returns the row: the case's expectation and what happened."""
     overrides = case.overrides(quick)
     row = {"name": case.name, "group": case.group, "scene": case.scene, "overrides": overrides,
-           "expect": case.expect, "what": case.what, "known": case.known, "checks": []}
+           "expect": case.expect, "what": case.what, "known": case.known_in(quick), "checks": []}
     try:
         scene = load_scene(case.scene_path(), overrides)
     except SceneError as e:
