@@ -52,3 +52,22 @@ def test_water_beside_the_walls_starts_at_rest(layout, profile):
         assert abs(push) < 0.03 * 9.81
     if layout == "lattice":
         assert np.linalg.norm(a[fluid], axis=1).max() < 0.2 * 9.81
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_corner_blocks_face_the_corner(dim):
+    # The floor's extension fills the blocks under the side walls' feet. Their particles' nearest water is
+    # across the corner (2D) or the edge (3D): mDBC must mirror their ghost nodes x + 2 d n through it
+    # (their nearest point of the tank's box), not through the floor's plane into the side wall.
+    doc = TANK if dim == 2 else {**TANK, "dimensions": 3, "tank": {"min": [0, 0, 0], "max": [0.3, 0.2, 0.3]},
+                                  "fluid": [{"min": [0, 0, 0], "max": [0.3, 0.2, 0.1]}]}
+    p = build_setup(load_scene(doc, ["physics.profile=modern"])).particles
+    lo, hi = np.array(doc["tank"]["min"], float), np.array(doc["tank"]["max"], float)
+    wall = p.kind == WALL
+    outside = (np.maximum(lo - p.pos, 0) + np.maximum(p.pos - hi, 0)) > 1e-12
+    corner = wall & (np.count_nonzero(outside, axis=1) >= 2)
+    assert corner.sum() >= 4 * 2 ** (dim - 2)
+    nearest = np.clip(p.pos[corner], lo, hi)
+    ghost = p.pos[corner] + 2 * p.depth[corner][:, None] * p.normal[corner]
+    np.testing.assert_allclose(ghost, 2 * nearest - p.pos[corner], atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(p.normal[corner], axis=1), 1.0)

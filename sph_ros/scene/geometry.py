@@ -75,6 +75,20 @@ class _Builder:
                      if w in walls]
         if faces:
             self.add(faces, WALL)
+            self._face_corners(self.parts[-1])
+
+    def _face_corners(self, part):
+        """Wall particles outside the tank's box on two axes or more (the blocks under a side wall's foot
+        that the floor's extension fills, in place) face the corner or edge they sit behind: normal towards
+        their nearest point of the box, depth their distance to it, so that mDBC mirrors their ghost node
+        through the corner into the water, not into the side wall (the floor's normal put it there)."""
+        pts, nrm, _, depth = part[:4]
+        outside = (np.maximum(self.lo - pts, 0.0) + np.maximum(pts - self.hi, 0.0)) > 1e-12
+        corner = np.count_nonzero(outside, axis=1) >= 2
+        towards = np.clip(pts[corner], self.lo, self.hi) - pts[corner]
+        d = np.linalg.norm(towards, axis=1)
+        nrm[corner] = towards / d[:, None]
+        depth[corner] = d
 
     def slopes(self):
         for s in self.scene.slopes:

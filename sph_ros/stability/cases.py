@@ -196,9 +196,10 @@ def cases():
                      STABLE, checks=(_hammer(10), NO_LEAK)))
     known_still = {"modern": "",
                    "modern + mDBC": "spurious speeds reach 4.2% of sqrt(gH) at dx = 2 cm and 2.6% at 1 cm, against "
-                                    "the 1% criterion (2.8% at 2 cm while the side walls' rows were fitted to the "
-                                    "tank's height; 1.6% and 1.9% before mDBC's determinant gate: it takes the "
-                                    "Shepard value at the tank's corners, where |det A_g| ~ 4e-4)"}
+                                    "the 1% criterion: at t = 0.08 s, the surface particle beside each side wall, "
+                                    "while the whole column bounces at 1.5% as mDBC replaces the start's boundary "
+                                    "densities in the first 0.1 s (2.8% at 2 cm while the side walls' rows were "
+                                    "fitted to the tank's height)"}
     known_piston = {"modern": "2 fluid particles end up past the piston face by t = 2.2 s in 3 s (dx = 2 cm), 5 in "
                               "the full 10 s; the seed's scheme keeps them out on this row",
                     "modern + mDBC": ""}
