@@ -107,13 +107,12 @@ def test_boundary_pressure_from_a_hydrostatic_field_is_hydrostatic(profile):
 
 
 @pytest.mark.xfail(strict=True, reason="known today: the wetted-row pressure reads 2.8 % above rho0 g (H - z) on "
-                   "time average (0.2-0.6 s, modern scheme) at dx = 2 cm and at 1 cm, not the issue's 1 %, and the "
-                   "water's own bottom row 2.7 %: the water settles into the discrete equilibrium of the momentum "
-                   "equation. About half is the set-up (hydrostatic densities on an evenly spaced lattice, so that "
-                   "m / rho is not the particle's share of the space: started with the rows compressed to their "
-                   "densities it reads 1.46 % at 2 cm, 1.45 % at 1 cm), the rest the equilibrium of the pressure "
-                   "term at h = 1.414 dx (1.00 % at h = 2 dx); mDBC's value is the water's own near-wall pressure "
-                   "extrapolated to the particle")
+                   "time average (0.2-0.6 s, modern scheme) at dx = 2 cm and at 1 cm, not the issue's 1 % (the seed's "
+                   "scheme: 1.5 %): the water itself settles over-pressured, the probes far from any wall read "
+                   "+1.8-2.4 %. Not the time step (CFL 0.15, Verlet: the same) nor delta-SPH; half of it goes as "
+                   "g H / c0^2 (c0 doubled: 1.4 %), the rest with the kernel: Wendland C2 at h = 1.414 dx has a "
+                   "lattice gradient moment of 0.992 (the cubic spline at 1.3 dx: 1.011, and 1.1 % here). A "
+                   "kernel-gradient correction of the pressure term would remove that part (docs/validation.md)")
 def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic():
     # rho0 g (H - z), averaged over 0.2-0.6 s, at every wetted-row bottom particle away from the corners
     # and at their face points, within 1 % (the figure).
