@@ -135,9 +135,10 @@ def _thin_box(s, f, ds, floor):
     for d, e in enumerate(np.subtract(s.max, s.min)):
         standing = d == len(s.min) - 1 and s.min[d] <= floor + sds
         if not standing and round(e / sds) < 2:
-            warnings.warn(f"{f} '{s.name}' is one boundary row thick along {'xyz'[d] if len(s.min) == 3 else 'xz'[d]} "
-                          f"({e:g} m at spacing {sds:g} m): its force reads no load across it; make it at least "
-                          f"{1.5 * sds:g} m thick or give it dx <= {e / 2:g}", ThinStructureWarning, stacklevel=4)
+            axis = ("xyz" if len(s.min) == 3 else "xz")[d]
+            warnings.warn(f"{f} '{s.name}' is one boundary row thick along {axis} ({e:g} m at spacing {sds:g} m): "
+                          f"its force reads no load across it; make it at least {1.5 * sds:g} m thick or give it "
+                          f"dx <= {e / 2:g}", ThinStructureWarning, stacklevel=4)
 
 
 def _unique_names(scene, problems):

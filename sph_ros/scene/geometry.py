@@ -5,10 +5,10 @@ ds along it, the first row ds/2 behind the face: water laid dx/2 in front of it 
 from the boundary, and the boundary has the fluid's number density. `boundary.layout: staggered` (the
 seed profile's) shifts every other row ds/2 along the wall, as SPHysics' dynamic boundaries do;
 `lattice` (the modern profile's, as DualSPHysics lays boundaries) keeps the rows on one lattice, which
-with ds = dx is the water's own, continued through the wall. A box structure is its own lattice within those rows of
-its faces (scene/structures.py), so that its edges and corners carry no stray or overlapping rows. Each
-particle carries the unit normal pointing into the fluid, its depth behind the face and, on the wetted
-row, its tributary area.
+with ds = dx is the water's own, continued through the wall. A box structure is its own lattice within
+those rows of its faces (scene/structures.py), so that its edges and corners carry no stray or
+overlapping rows. Each particle carries the unit normal pointing into the fluid, its depth behind the
+face and, on the wetted row, its tributary area.
 """
 import math
 
@@ -155,8 +155,8 @@ def build_setup(scene):
     b = c0 * c0 * rho0 / gamma
     groups = []
     fl = bld.fluid()
-    groups.append((fl, np.zeros_like(fl), np.zeros(len(fl)), np.zeros(len(fl)), np.full(len(fl), bld.dx ** dim), FLUID,
-                   -1, bld.dx, False))
+    groups.append((fl, np.zeros_like(fl), np.zeros(len(fl)), np.zeros(len(fl)), np.full(len(fl), bld.dx ** dim),
+                   FLUID, -1, bld.dx, False))
     groups += bld.parts
     sets = []
     for pts, nrm, area, behind, vol, kind, body, ds, relax in groups:

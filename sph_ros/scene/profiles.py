@@ -12,8 +12,8 @@
   suite's modern rows run as at 0.2 (at 0.4 mDBC's impact onto a wall is caught). With
   `time.integrator: verlet` it is capped at 0.2 (apply_profile). Its walls are one lattice
   (`boundary.layout: lattice`, as DualSPHysics lays them) where the seed's are SPHysics' staggered rows:
-  still water (the stability suite's row) then stays within 0.53 % of sqrt(g H) in 10 s, against
-  0.83 % with staggered rows (docs/stability.md).
+  still water (the stability suite's row, dx = 2 cm) then stays within 0.53 % of sqrt(g H) in 10 s,
+  against 1.22 % with staggered rows at the same spacing (docs/stability.md).
 
 A field set in the scene (or by an override) wins over its profile.
 """
