@@ -7,6 +7,8 @@ extrapolated back to the particle and to its face, floored at rho0, or the Shepa
 system's determinant is under the gate DET_LIMIT; a ghost node whose Shepard sum is under the dry share
 keeps the particle's dynamic density, floored at rho0. Agreement to round-off (1e-9 relative).
 """
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -127,3 +129,25 @@ def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic():
     np.testing.assert_allclose(np.mean(rows, axis=0), 1.0, atol=0.01)
     np.testing.assert_allclose(np.mean(faces, axis=0), 1.0, atol=0.01)
     assert not (s.p.kind[:s.n_fluid] != FLUID).any()
+
+
+@pytest.mark.parametrize("profile", ["seed", "modern"])
+def test_water_at_rest_stands_within_0_6_dx_of_the_walls(profile):
+    # Issue 15: with mDBC no fluid particle stands further than 0.6 dx from a wall at rest (the lattice puts
+    # the first row at dx/2; a dynamic boundary's repulsion can hold it off by up to h). Still water 0.2 m
+    # deep at dx = 2 cm after 1 s: the nearest particle of every dx-wide strip along the bed and the side
+    # walls, away from the corners.
+    sc = load_scene(Path(__file__).resolve().parents[1] / "config" / "stability" / "still_water.yaml",
+                    [f"physics.profile={profile}", "boundary.method=mdbc"])
+    s = Solver(build_setup(sc))
+    while s.t < 1.0:
+        s.step()
+    dx, length, depth = sc.resolution.dx, sc.tank.max[0], 0.2
+    fluid = s.p.kind[:s.n_active] == FLUID
+    x, z = s.p.pos[:s.n_active, 0][fluid], s.p.pos[:s.n_active, 1][fluid]
+    strips = np.arange(2 * dx, length - 2 * dx, dx)
+    bed = [z[(x > a) & (x < a + dx)].min() for a in strips]
+    rows = np.arange(2 * dx, depth - 2 * dx, dx)
+    left = [x[(z > a) & (z < a + dx)].min() for a in rows]
+    right = [length - x[(z > a) & (z < a + dx)].max() for a in rows]
+    assert max(bed + left + right) <= 0.6 * dx
