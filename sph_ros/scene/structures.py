@@ -106,9 +106,9 @@ class BoxGeometry(StructureGeometry):
         pitch = (hi - lo) / counts
         axes = [lo[d] + pitch[d] * (0.5 + np.arange(counts[d])) for d in range(dim)]
         pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
-        vol = np.full(len(pts), float(np.prod(pitch)))  # each particle's share of the box
+        share = float(np.prod(pitch))  # each particle's share of the box's volume
         if not wetted:
-            return [(pts, np.zeros_like(pts), np.zeros(len(pts)), np.zeros(len(pts)), vol)]
+            return [(pts, np.zeros_like(pts), np.zeros(len(pts)), np.zeros(len(pts)), np.full(len(pts), share))]
         behind = np.stack([hi[d] - pts[:, d] if sign > 0 else pts[:, d] - lo[d] for d, sign in wetted], axis=1)
         row = np.rint(behind / pitch[[d for d, _ in wetted]] - 0.5).astype(int)
         first = row.min(axis=1)
@@ -130,7 +130,7 @@ class BoxGeometry(StructureGeometry):
         cos = nrm @ normals.T
         ahead = tie & (cos > 1e-6)  # the tied faces the normal leaves by
         depth = np.where(ahead, behind / np.where(ahead, cos, 1.0), 0.0).max(axis=1)
-        return [(pts, nrm, area, depth, vol[keep])]
+        return [(pts, nrm, area, depth, np.full(len(pts), share))]
 
 
 class CylinderGeometry(StructureGeometry):
