@@ -221,9 +221,19 @@ SCHEME_COST = [
 ]
 
 
+def _base_label(label):
+    """The SCHEME_COST variant without the last option of label (label itself for a first variant)."""
+    return " + ".join(label.split(" + ")[:-1]) or label
+
+
 def child_scheme_cost(spec, out, quick):
-    """Time per rate evaluation and per step of each SCHEME_COST variant on one flowing state, 2 threads,
-    timed in turns (round-robin, best of 5 rounds), so that the ratios share the machine's state."""
+    """Time per rate evaluation and per step of each SCHEME_COST variant on one flowing state, 2 threads.
+    The variants run in turns, a short window each, the order rotated every round, and each variant's cost
+    is the median over the rounds of its window against its base's in the same round: on this machine the
+    speed of one configuration drifts by tens of percent within a minute, and a ratio taken a few
+    milliseconds apart cancels that drift where a best-of-N of each does not."""
+    import statistics
+
     import numba
 
     numba.set_num_threads(2)
@@ -234,10 +244,10 @@ def child_scheme_cost(spec, out, quick):
         for _ in range(10):
             s.step()
         solvers.append((label, s))
-    n_rates = 20 if quick else 60
-    best = {label: [math.inf, math.inf] for label, _ in SCHEME_COST}
-    for _ in range(5):
-        for label, s in solvers:
+    n_rates, rounds = (5, 8) if quick else (10, 30)
+    times = {label: ([], []) for label, _ in SCHEME_COST}
+    for r in range(rounds):
+        for label, s in solvers[r % len(solvers):] + solvers[:r % len(solvers)]:
             t0 = time.perf_counter()
             for _ in range(n_rates):
                 s._rates()
@@ -245,11 +255,17 @@ def child_scheme_cost(spec, out, quick):
             for _ in range(n_rates):
                 s.step()
             t2 = time.perf_counter()
-            best[label][0] = min(best[label][0], (t1 - t0) / n_rates)
-            best[label][1] = min(best[label][1], (t2 - t1) / n_rates)
-    return {"dim": dim, "dx": dx_c / k, "particles": solvers[0][1].n_active,
-            "variants": [{"label": label, "rates_s": best[label][0], "step_s": best[label][1]}
-                         for label, _ in SCHEME_COST]}
+            times[label][0].append((t1 - t0) / n_rates)
+            times[label][1].append((t2 - t1) / n_rates)
+    variants = []
+    for label, _ in SCHEME_COST:
+        rates, steps = times[label]
+        base = times[_base_label(label)][1]
+        ratios = [a / b for a, b in zip(steps, base)]
+        variants.append({"label": label, "rates_s": statistics.median(rates), "step_s": statistics.median(steps),
+                         "step_over_base": statistics.median(ratios), "step_over_base_range": [min(ratios), max(ratios)]})
+    return {"dim": dim, "dx": dx_c / k, "particles": solvers[0][1].n_active, "rounds": rounds,
+            "steps_per_window": n_rates, "variants": variants}
 
 
 def child_prepare(spec, out):
@@ -496,16 +512,17 @@ def markdown(r):
         cold, warm = s["cold"]["spawn_to_stepping_s"], s["warm"]["spawn_to_stepping_s"]
         lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
     sc = r["scheme_cost"]
-    base = {v["label"]: v for v in sc["variants"]}
     lines += ["", f"What the kernel, delta-SPH, XSPH and mDBC cost (2D dx = {sc['dx']:.4g}, {sc['particles']} "
-                  "particles, the modern profile otherwise (symplectic, h = sqrt(2) dx), 2 threads, timed in turns, "
-                  "best of 5):", "",
-              "| variant | ms per rate evaluation | ms per step | per step against the variant without its last option |",
+                  "particles, the modern profile otherwise (symplectic, h = sqrt(2) dx), 2 threads; the variants in "
+                  f"turns, {sc['steps_per_window']} steps each, {sc['rounds']} rounds; medians, and the median over "
+                  "the rounds of each variant's step against its base's in the same round):", "",
+              "| variant | ms per rate evaluation | ms per step | per step against the variant without its last option "
+              "(rounds' range) |",
               "| --- | --- | --- | --- |"]
     for v in sc["variants"]:
-        ref = base[" + ".join(v["label"].split(" + ")[:-1]) or v["label"]]
+        lo, hi = v["step_over_base_range"]
         lines.append(f"| {v['label']} | {1e3 * v['rates_s']:.2f} | {1e3 * v['step_s']:.2f} | "
-                     f"{v['step_s'] / ref['step_s'] - 1:+.1%} |")
+                     f"{v['step_over_base'] - 1:+.1%} ({lo - 1:+.0%} to {hi - 1:+.0%}) |")
     lines.append("")
     p = r["peer"]
     if p is None or "skipped" in p:
