@@ -84,10 +84,11 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
 
     pos_c, vel_c, rho_c = _coarse_state(dim, dx_c, out)
     dx = dx_c / k
-    setup = build_setup(load_scene(SCENES[dim], [f"resolution.dx={dx}", *overrides]))
+    scene = load_scene(SCENES[dim], [f"resolution.dx={dx}", *overrides])
+    setup = build_setup(scene)
     parts = setup.particles
     fl = parts.kind == FLUID
-    mass, h = parts.mass[fl][0], parts.h[fl][0]
+    h = parts.h[fl][0]
     walls = ParticleSet(**{f: getattr(parts, f)[~fl] for f in ParticleSet.FIELDS})
     grid = (np.arange(k) + 0.5 - 0.5 * k) * dx
     offs = np.stack(np.meshgrid(*[grid] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
@@ -97,7 +98,10 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
         pos += rng.uniform(-0.1 * dx, 0.1 * dx, pos.shape)
     m = len(offs)
     n = len(pos)
-    fluid = ParticleSet(pos=pos, vel=np.repeat(vel_c, m, axis=0), rho=np.repeat(rho_c, m), mass=np.full(n, mass),
+    rho = np.repeat(rho_c, m)
+    # the scene's physics.mass: rho0 or each child's density (the parent's) times its volume dx^d
+    mass = (rho if scene.physics.mass == "hydrostatic" else np.full(n, scene.physics.rho0)) * dx ** dim
+    fluid = ParticleSet(pos=pos, vel=np.repeat(vel_c, m, axis=0), rho=rho, mass=mass,
                         h=np.full(n, h), kind=np.zeros(n, np.int8), body=np.full(n, -1, np.int32),
                         normal=np.zeros((n, dim)), area=np.zeros(n), depth=np.zeros(n), relax=np.zeros(n, np.int8),
                         pos0=pos.copy(),
@@ -105,7 +109,7 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
     allp = ParticleSet.concat([fluid, walls])
     allp.pid = np.arange(allp.n, dtype=np.int64)
     setup = dataclasses.replace(setup, particles=allp)
-    del parts, walls, fluid, allp, pos  # only the setup's particles remain, which the solver takes over
+    del parts, walls, fluid, allp, pos, rho, mass  # only the setup's particles remain, which the solver takes over
     s = Solver(setup)
     if k > 1:
         cfl, setup.cfl = setup.cfl, min(setup.cfl, SETTLE_CFL)

@@ -21,9 +21,9 @@ v_b = 2 v_wall - v_g, free-slip v_b = v_g - 2 ((v_g - v_wall) . n) n; pistons ke
 in v_wall.
 
 The pass is compiled per kernel and dimension (constants of the code, as in the pair loops). Fluid
-particles share m and h (the solver asserts it): m cancels from the system, the kernel's factors
-alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
-pair, and one division per pair gives both 1/rho_j and 1/r. With every neighbour rebuild (`rebuild`)
+particles share h (the solver asserts it): the kernel's factors alpha_D h^-d (row 0) and alpha_D h^-(d+1)
+(the gradient rows) are applied once per ghost, not per pair, and one division per pair gives both
+1/rho_j and 1/r; their masses may differ (physics.mass `hydrostatic`). With every neighbour rebuild (`rebuild`)
 each boundary row's ghost cell is found once, with -1 where no fluid is in its cells (the ghost stays
 dry until the next rebuild: the cells are support + skin wide and nothing moves more than half the
 skin in between), and the rows are cut into BLOCKS runs of about equal work (fluid candidates in the
@@ -125,8 +125,7 @@ def _compile(kernel, dim):
         piston's speed along x for piston particles, else zero."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
-        mf = mass[0]  # every fluid particle's mass and smoothing length
-        ih = 1.0 / h[0]
+        ih = 1.0 / h[0]  # every fluid particle's smoothing length
         cw = norm * ih ** dim  # W = cw f(q)
         cg = cw * ih  # grad_g W_gj = -cg f'(q) (x_j - x_g) / r
         reach2 = (support * h[0]) ** 2
@@ -148,13 +147,13 @@ def _compile(kernel, dim):
                 g0 = pos[i, 0] + twice * n0
                 g1 = pos[i, 1] + twice * n1
                 g2 = pos[i, -1] + twice * n2
-                sw = 0.0  # sum f                 (r[0] / cw)
-                svw = 0.0  # sum f / rho          (a[0, 0] / cw)
-                s0 = s1 = s2 = 0.0  # sum f e / rho          (a[0, 1:] / cw)
-                t0 = t1 = t2 = 0.0  # sum f'/r e / rho       (a[1:, 0] / -cg)
-                u0 = u1 = u2 = 0.0  # sum f'/r e             (r[1:] / -cg)
-                m00 = m01 = m02 = m11 = m12 = m22 = 0.0  # sum f'/r e e^T / rho   (a[1:, 1:] / -cg)
-                v0 = v1 = v2 = 0.0  # sum f v / rho
+                sw = 0.0  # sum m f                 (r[0] / cw)
+                svw = 0.0  # sum m f / rho          (a[0, 0] / cw)
+                s0 = s1 = s2 = 0.0  # sum m f e / rho          (a[0, 1:] / cw)
+                t0 = t1 = t2 = 0.0  # sum m f'/r e / rho       (a[1:, 0] / -cg)
+                u0 = u1 = u2 = 0.0  # sum m f'/r e             (r[1:] / -cg)
+                m00 = m01 = m02 = m11 = m12 = m22 = 0.0  # sum m f'/r e e^T / rho   (a[1:, 1:] / -cg)
+                v0 = v1 = v2 = 0.0  # sum m f v / rho
                 for o in offsets:
                     cc = c0 + o
                     for j in range(start[cc], start[cc + 1]):
@@ -169,12 +168,13 @@ def _compile(kernel, dim):
                             continue
                         dist = math.sqrt(dist2)
                         qg = dist * ih
-                        fw = shape_of(kid, qg)
+                        mj = mass[j]
+                        fw = mj * shape_of(kid, qg)
                         rj = rho[j]
                         if dist > 0.0:
                             inv = 1.0 / (dist * rj)  # one division: 1/rho_j = r inv, 1/r = rho_j inv
                             vj = dist * inv
-                            fr = dshape_of(kid, qg) * rj * inv
+                            fr = mj * dshape_of(kid, qg) * rj * inv
                         else:
                             vj = 1.0 / rj
                             fr = 0.0
@@ -203,7 +203,7 @@ def _compile(kernel, dim):
                             v1 += vw * vel[j, 1]
                             if three:
                                 v2 += vw * vel[j, 2]
-                if mf * cw * svw < dry_share:  # the Shepard sum sum V W: too little water at the ghost
+                if cw * svw < dry_share:  # the Shepard sum sum V W: too little water at the ghost
                     face_rho[i] = np.nan
                     rho[i] = max(rho[i], rho0)
                     if velocity_mode > 0:
@@ -232,7 +232,7 @@ def _compile(kernel, dim):
                 back = 0.0  # (x_b - x_g) . grad rho = -2 d_b n . grad rho
                 # first-order correction where the moment matrix A_g = m mat is well conditioned, |det A_g|
                 # >= DET_LIMIT, else the Shepard value (English et al. 2022; DualSPHysics' determlimit)
-                if abs(_solve(mat, rhs, nd)) * mf ** nd >= DET_LIMIT:
+                if abs(_solve(mat, rhs, nd)) >= DET_LIMIT:
                     rg = rhs[0]
                     back = -twice * (n0 * rhs[1] + n1 * rhs[2])
                     if three:

@@ -57,9 +57,9 @@ def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, 
         dz = zi - x[b + ONE]
         du = ui - v[b]
         dw = wi - v[b + ONE]
-        mj = mi  # fluid particles share m and h
+        mj = mass[j]  # fluid particles share h, not always m (physics.mass)
         f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dz * dz, du * dx + dw * dz, dz, rhoi, rho[j], pri,
-                                                   prho2[j], ci, csound[j], hi, mi, prm, norm, 2, kid, diff, tens,
+                                                   prho2[j], ci, csound[j], hi, mi, mj, prm, norm, 2, kid, diff, tens,
                                                    support2)
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         az -= mj * f * dz

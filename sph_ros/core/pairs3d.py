@@ -63,9 +63,9 @@ def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, 
         du = ui - v[b]
         dv = vi - v[b + ONE]
         dw = wi - v[b + TWO]
-        mj = mi  # fluid particles share m and h
+        mj = mass[j]  # fluid particles share h, not always m (physics.mass)
         f, cv, di, dj, xw, mu = fluid_pair_factors(dx * dx + dy * dy + dz * dz, du * dx + dv * dy + dw * dz, dz, rhoi,
-                                                   rho[j], pri, prho2[j], ci, csound[j], hi, mi, prm, norm, 3,
+                                                   rho[j], pri, prho2[j], ci, csound[j], hi, mi, mj, prm, norm, 3,
                                                    kid, diff, tens, support2)
         ax -= mj * f * dx  # momentum, eq. 10: grad_i W = fac r_ij, grad_j W = -fac r_ij
         ay -= mj * f * dy

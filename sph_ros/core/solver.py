@@ -78,9 +78,9 @@ class Solver:
         # of those not the positions where they are the base positions pos0 (a run leaves pos0 as it is)
         # nor the velocities where all are zero.
         fl = parts.kind == FLUID
-        if fl.any() and (np.ptp(parts.h[fl]) > 0.0 or np.ptp(parts.mass[fl]) > 0.0):
-            raise ValueError("fluid particles must share one smoothing length and one mass (one lattice): "
-                             "the fluid pair loop assumes it")
+        if fl.any() and np.ptp(parts.h[fl]) > 0.0:
+            raise ValueError("fluid particles must share one smoothing length (one lattice): the fluid pair loop "
+                             "and mDBC's ghost pass assume it")
         del fl
         self.setup = setup
         self.p = parts

@@ -102,17 +102,17 @@ def boundary_pair_factors(i, j, r2, vdotr, zij, rhoi, hi, mi, mj, rho, h, prho2,
 
 
 @njit(cache=True, inline="always")
-def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, m, prm, norm, dim, kid, diff, tens,
+def fluid_pair_factors(r2, vdotr, zij, rhoi, rhoj, pri, prj, ci, cj, h, mi, mj, prm, norm, dim, kid, diff, tens,
                        support2):
     """What the pair of fluid particles i and j adds, evaluated once for both: _pair_terms with h_ij = h
-    and m_j = m (fluid particles share them: one lattice, scene/geometry.py), including xw = W_ij / rho_ij
+    (fluid particles share it: one lattice, scene/geometry.py) and masses mi, mj, including xw = W_ij / rho_ij
     for XSPH (eq. 16). Returns (f, cv, d_i, d_j, xw, |mu_ij|); one division for 1/r, 1/(r^2 + eta^2) and
-    1/rho_ij, and nothing of j loaded but its state."""
+    1/rho_ij, and nothing of j loaded but its state and mass."""
     r = math.sqrt(max(r2, 1e-24))
     d = r2 + 0.01 * h * h
     rs = rhoi + rhoj
     t = 1.0 / (r * d * rs)
     f, cv, d_i, d_j, mu, xw = _pair_terms(r2, r, t * d * rs, 1.0 / h, t * r * rs, 2.0 * t * r * d, h, vdotr, zij,
-                                          rhoi, rhoj, pri, prj, ci, cj, m, m, prm, norm, dim, True, kid, diff, tens,
+                                          rhoi, rhoj, pri, prj, ci, cj, mi, mj, prm, norm, dim, True, kid, diff, tens,
                                           support2)
     return f, cv, d_i, d_j, xw, mu

@@ -142,7 +142,9 @@ class _Builder:
 
 
 def build_setup(scene):
-    """Scene -> SolverSetup with every particle in place, densities hydrostatic (seed eq. 17)."""
+    """Scene -> SolverSetup with every particle in place, densities hydrostatic (seed eq. 17), masses rho0
+    times each particle's volume (physics.mass `uniform`) or its start density times it (`hydrostatic`:
+    m / rho is then the space the particle fills at t = 0, so the lattice and the densities agree)."""
     bld = _Builder(scene)
     bld.tank()
     bld.slopes()
@@ -163,10 +165,10 @@ def build_setup(scene):
         n = len(pts)
         depth = np.maximum(bld.surface_above(pts) - pts[:, -1], 0.0)
         h = bld.h if kind == FLUID else boundary_h(scene, ds)
+        rho = hydrostatic_density(depth, rho0, g, b, gamma) if g > 0 else np.full(n, rho0)
         sets.append(ParticleSet(
-            pos=pts.astype(np.float64), vel=np.zeros((n, dim)),
-            rho=hydrostatic_density(depth, rho0, g, b, gamma) if g > 0 else np.full(n, rho0),
-            mass=rho0 * vol, h=np.full(n, h),
+            pos=pts.astype(np.float64), vel=np.zeros((n, dim)), rho=rho,
+            mass=(rho if phys.mass == "hydrostatic" else rho0) * vol, h=np.full(n, h),
             kind=np.full(n, kind, np.int8), body=np.full(n, body, np.int32), normal=nrm.astype(np.float64),
             area=area.astype(np.float64), depth=behind.astype(np.float64), relax=np.full(n, 1 if relax else 0, np.int8),
             pos0=pts.astype(np.float64), pid=np.zeros(n, np.int64)))

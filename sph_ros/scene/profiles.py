@@ -13,7 +13,10 @@
   `time.integrator: verlet` it is capped at 0.2 (apply_profile). Its walls are one lattice
   (`boundary.layout: lattice`, as DualSPHysics lays them) where the seed's are SPHysics' staggered rows:
   still water (the stability suite's row, dx = 2 cm) then stays within 0.53 % of sqrt(g H) in 10 s,
-  against 1.22 % with staggered rows at the same spacing (docs/stability.md).
+  against 1.22 % with staggered rows at the same spacing (docs/stability.md). Its particles' masses are
+  `hydrostatic` (each the start density times its volume, so that m / rho is the space it fills at
+  t = 0) where the seed's are `uniform` (rho0 times the volume, as before): with uniform masses on a
+  hydrostatic start the water settles about 2 % over-pressured (docs/validation.md).
 
 A field set in the scene (or by an override) wins over its profile.
 """
@@ -25,6 +28,7 @@ PROFILES = {
              ("physics", "density_diffusion"): 0.0,
              ("physics", "diffusion_variant"): "molteni",
              ("physics", "xsph_eps"): 0.5,
+             ("physics", "mass"): "uniform",
              ("time", "integrator"): "predictor_corrector",
              ("time", "cfl"): 0.2,
              ("boundary", "method"): "dbc",
@@ -34,6 +38,7 @@ PROFILES = {
                ("physics", "density_diffusion"): 0.1,
                ("physics", "diffusion_variant"): "fourtakas",
                ("physics", "xsph_eps"): 0.0,
+               ("physics", "mass"): "hydrostatic",
                ("time", "integrator"): "symplectic",
                ("time", "cfl"): 0.3,
                ("boundary", "method"): "dbc",

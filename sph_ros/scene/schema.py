@@ -120,6 +120,7 @@ SCHEMA = {
         "alpha": F(float, 0.01, lo=0.0, hi=2.0),
         "xsph_eps": F(float, None, lo=0.0, hi=1.0, nullable=True),  # null: the profile's
         "density": F(str, "continuity", choices=("continuity", "summation")),
+        "mass": F(str, None, choices=("uniform", "hydrostatic"), nullable=True),  # null: the profile's
         "tensile_correction": F(bool, False),
         "density_diffusion": F(float, None, lo=0.0, hi=1.0, nullable=True),  # null: the profile's
         "diffusion_variant": F(str, None, choices=("molteni", "fourtakas"), nullable=True),  # null: the profile's
