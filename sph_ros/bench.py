@@ -267,7 +267,8 @@ def child_scheme_cost(spec, out, quick):
         base = times[_base_label(label)][1]
         ratios = [a / b for a, b in zip(steps, base)]
         variants.append({"label": label, "rates_s": statistics.median(rates), "step_s": statistics.median(steps),
-                         "step_over_base": statistics.median(ratios), "step_over_base_range": [min(ratios), max(ratios)]})
+                         "step_over_base": statistics.median(ratios),
+                         "step_over_base_range": [min(ratios), max(ratios)]})
     return {"dim": dim, "dx": dx_c / k, "particles": solvers[0][1].n_active, "rounds": rounds,
             "steps_per_window": n_rates, "variants": variants}
 

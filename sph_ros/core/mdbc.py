@@ -21,9 +21,9 @@ v_b = 2 v_wall - v_g, free-slip v_b = v_g - 2 ((v_g - v_wall) . n) n; pistons ke
 in v_wall.
 
 The pass is compiled per kernel and dimension (constants of the code, as in the pair loops). Fluid
-particles share h (the solver asserts it): the kernel's factors alpha_D h^-d (row 0) and alpha_D h^-(d+1)
-(the gradient rows) are applied once per ghost, not per pair, and one division per pair gives both
-1/rho_j and 1/r; their masses may differ (physics.mass `hydrostatic`). With every neighbour rebuild (`rebuild`)
+particles share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's
+factors alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
+pair, and one division per pair gives both 1/rho_j and 1/r. With every neighbour rebuild (`rebuild`)
 each boundary row's ghost cell is found once, with -1 where no fluid is in its cells (the ghost stays
 dry until the next rebuild: the cells are support + skin wide and nothing moves more than half the
 skin in between), and the rows are cut into BLOCKS runs of about equal work (fluid candidates in the
