@@ -138,24 +138,28 @@ def _reference_rates(s, pos=None, vel=None, rho=None):
     return acc, drho, xsph
 
 
-SCHEMES = [  # (kernel, delta-SPH variant, tensile, XSPH eps): every option of the pair loops
-    ("cubic_spline", None, False, 0.5), ("wendland_c2", None, False, 0.5), ("cubic_spline", "molteni", False, 0.5),
-    ("cubic_spline", "fourtakas", False, 0.5), ("wendland_c2", "fourtakas", True, 0.5),
-    ("cubic_spline", None, True, 0.5), ("wendland_c2", "fourtakas", False, 0.0)]
+SCHEMES = [  # (kernel, delta-SPH variant, tensile, XSPH eps, particle masses): every option of the pair loops
+    ("cubic_spline", None, False, 0.5, "uniform"), ("wendland_c2", None, False, 0.5, "uniform"),
+    ("cubic_spline", "molteni", False, 0.5, "uniform"), ("cubic_spline", "fourtakas", False, 0.5, "uniform"),
+    ("wendland_c2", "fourtakas", True, 0.5, "uniform"), ("cubic_spline", None, True, 0.5, "uniform"),
+    ("wendland_c2", "fourtakas", False, 0.0, "uniform"), ("wendland_c2", "fourtakas", False, 0.0, "hydrostatic"),
+    ("cubic_spline", "molteni", True, 0.5, "hydrostatic")]
 
 
-def _options(kernel, diffusion, tensile, xsph=0.5):
+def _options(kernel, diffusion, tensile, xsph=0.5, mass="uniform"):
     ov = [f"resolution.kernel={kernel}", f"physics.tensile_correction={'true' if tensile else 'false'}",
-          f"physics.xsph_eps={xsph}"]
+          f"physics.xsph_eps={xsph}", f"physics.mass={mass}"]
     if diffusion:
         ov += ["physics.density_diffusion=0.1", f"physics.diffusion_variant={diffusion}"]
     return ov
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-@pytest.mark.parametrize("kernel,diffusion,tensile,xsph", SCHEMES)
-def test_rates_match_direct_evaluation(dim, kernel, diffusion, tensile, xsph):
-    s = _flowing(dim, overrides=_options(kernel, diffusion, tensile, xsph))
+@pytest.mark.parametrize("kernel,diffusion,tensile,xsph,mass", SCHEMES)
+def test_rates_match_direct_evaluation(dim, kernel, diffusion, tensile, xsph, mass):
+    s = _flowing(dim, overrides=_options(kernel, diffusion, tensile, xsph, mass))
+    if mass == "hydrostatic":  # the fluid's masses differ with the start depth: the loops read each one
+        assert np.ptp(s.p.mass[:s.n_fluid]) > 1e-3 * s.p.mass[:s.n_fluid].mean()
     s._rates()
     acc, drho, xsph = _reference_rates(s)
     nf, na = s.n_fluid, s.n_active
