@@ -43,14 +43,14 @@ def _largest(bounds):
 
 @njit(parallel=True, cache=True)
 def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, vel, rho, pos_built, bounds, save,
-            kind, body, pos0, disp, speed):
+            kind, body, pos0, disp, speed, rho_floor):
     """x = x^n + dt V, v = v^n + dt a, rho = rho^n + dt D: the predictor with dt/2 and, with the
     mid-step rates and the full dt, the corrector x^{n+1} = 2 x^{n+1/2} - x^n (Monaghan 1989).
 
     save=True (predictor) first stores the state at t^n into pos_n, vel_n, rho_n. The pistons move to
-    the drives' state disp, speed (their mid-step state for the predictor). bounds[c] gets, per block
-    of rows, the largest squared displacement since the neighbour list was built; returns the largest
-    displacement.
+    the drives' state disp, speed (their mid-step state for the predictor). A boundary particle's density
+    never falls below rho_floor (boundary.density_floor: rho0, else 0). bounds[c] gets, per block of rows,
+    the largest squared displacement since the neighbour list was built; returns the largest displacement.
     """
     dim = pos.shape[1]
     nc = bounds.shape[0]
@@ -76,6 +76,7 @@ def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, ve
                 rho_n[i] = rho[i]
             rho[i] = rho_n[i] + dt * drho[i]
             if i >= n_fluid:
+                rho[i] = max(rho[i], rho_floor)
                 d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
@@ -83,12 +84,12 @@ def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, ve
 
 @njit(parallel=True, cache=True)
 def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, xsph, acc, drho, pos_built, bounds,
-                   kind, body, pos0, disp, speed):
+                   kind, body, pos0, disp, speed, rho_floor):
     """Verlet step of Monaghan (1994), as in DualSPHysics, from the rates at t^n:
     x^{n+1} = x^n + dt V^n + dt^2/2 a^n, v^{n+1} = v^{n-1} + 2 dt a^n, rho^{n+1} = rho^{n-1} + 2 dt D^n;
     with euler=True (every N-th step, which decouples the odd and even steps) v^{n+1} = v^n + dt a^n and
     rho^{n+1} = rho^n + dt D^n. vel_m1, rho_m1 hold the state at t^{n-1} and are given the one at t^n.
-    Pistons, bounds and the return value as in advance."""
+    Pistons, the boundary's density floor, bounds and the return value as in advance."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -116,6 +117,7 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
             rho_m1[i] = r
             rho[i] = base + two * dt * drho[i]
             if i >= n_fluid:
+                rho[i] = max(rho[i], rho_floor)
                 d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
@@ -123,12 +125,12 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
 
 @njit(parallel=True, cache=True)
 def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, corr, acc, drho, pos_built, bounds, kind,
-                     body, pos0, disp, speed):
+                     body, pos0, disp, speed, rho_floor):
     """First half of the position-Verlet step (drift): saves v^n, rho^n into vel_n, rho_n; then
     x^{n+1/2} = x^n + dt/2 (v^n + XSPH correction), and the state the mid-step rates are evaluated
     with: v* = v^n + dt/2 a, rho^{n+1/2} = rho^n + dt/2 D from the last rates (an O(dt^2) estimate,
-    which keeps the step second order). The pistons move to their mid-step state; bounds and the return
-    value as in advance. With XSPH off (xs False) the correction is zero and corr is not read."""
+    which keeps the step second order). The pistons move to their mid-step state; the boundary's density
+    floor, bounds and the return value as in advance. With XSPH off (xs False) the correction is zero and corr is not read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -152,6 +154,7 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, cor
             rho_n[i] = rho[i]
             rho[i] = rho[i] + half * drho[i]
             if i >= n_fluid:
+                rho[i] = max(rho[i], rho_floor)
                 d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
@@ -159,13 +162,13 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, cor
 
 @njit(parallel=True, cache=True)
 def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, corr, xsph, acc, drho, pos_built,
-                          bounds, kind, body, pos0, disp, speed):
+                          bounds, kind, body, pos0, disp, speed, rho_floor):
     """Second half of the position-Verlet step, from the rates at t^{n+1/2}: v^{n+1} = v^n + dt a,
     rho^{n+1} = rho^n + dt D, x^{n+1} = x^{n+1/2} + dt/2 v^{n+1} + dt/2 (2 k - k_old), with k the XSPH
     correction now (XSPH velocity minus the velocity it was evaluated with) and k_old the one the first
     drift used: x^{n+1} - x^n then holds dt k, the correction at the half step (midpoint rule; with
-    k_old alone the step would be first order). corr keeps k for the next drift. Pistons, bounds and the
-    return value as in advance. With XSPH off (xs False) k = 0, and neither corr nor xsph is read."""
+    k_old alone the step would be first order). corr keeps k for the next drift. Pistons, the boundary's
+    density floor, bounds and the return value as in advance. With XSPH off (xs False) k = 0, and neither corr nor xsph is read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -192,6 +195,7 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs
         for i in range(lo, hi):
             rho[i] = rho_n[i] + dt * drho[i]
             if i >= n_fluid:
+                rho[i] = max(rho[i], rho_floor)
                 d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)

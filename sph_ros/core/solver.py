@@ -38,6 +38,7 @@ class SolverSetup:
     integrator: str = "predictor_corrector"  # core/stepping.py
     boundary: str = "dbc"  # dynamic boundary particles (seed), or "mdbc" (core/mdbc.py)
     boundary_velocity: str = "wall"  # mdbc: the wall's own velocity, or "no_slip" / "free_slip" extrapolated
+    density_floor: bool = False  # boundary particles' density never below rho0: a wall pushes, never pulls
     verlet_steps: int = 40  # Verlet: a first-order step every this many steps
     rho_band: tuple = (0.5, 2.0)  # allowed rho/rho0 before the run is stopped
     skin_factor: float = 0.1  # neighbour skin as a fraction of the largest support radius
@@ -160,6 +161,9 @@ class Solver:
         self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
         self.near = np.zeros(self.grid.ncells, np.uint64)  # per cell: the solids a particle there may be inside
         self.bound = math.inf  # the time-step bound of the last rates (before the CFL factor)
+        # the position updates keep every boundary particle's density at or above this (0: no floor); with
+        # a floor a dynamic boundary cannot pull the water in at its waterline (DualSPHysics floors so)
+        self.rho_floor = self.setup.rho0 if self.setup.density_floor else 0.0
         self._rebuild()
         self.integrator.start(self)
 

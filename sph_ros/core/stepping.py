@@ -44,11 +44,11 @@ class PredictorCorrector:
         nf, na = s.n_fluid, s.n_active
         s._keep_list_valid(itg.advance(nf, na, 0.5 * dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc, s.drho,
                                        p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, True,
-                                       *s.pistons(half=True)))  # predictor; saves t^n
+                                       *s.pistons(half=True), s.rho_floor))  # predictor; saves t^n
         s._rates()
         s._keep_list_valid(itg.advance(s.n_fluid, s.n_active, dt, self.pos_n, self.vel_n, self.rho_n, s.xsph, s.acc,
                                        s.drho, p.pos, p.vel, p.rho, s.nl.pos_built, s.bounds, False,
-                                       *s.pistons()))  # corrector
+                                       *s.pistons(), s.rho_floor))  # corrector
         return dt
 
 
@@ -77,7 +77,7 @@ class Verlet:
         euler = s.steps % self.every == 0
         s._keep_list_valid(itg.verlet_advance(s.n_fluid, s.n_active, dt, euler, p.pos, p.vel, p.rho, self.vel_m1,
                                               self.rho_m1, s.xsph, s.acc, s.drho, s.nl.pos_built, s.bounds,
-                                              *s.pistons()))
+                                              *s.pistons(), s.rho_floor))
         return dt
 
 
@@ -109,11 +109,11 @@ class Symplectic:
         s._advance_drives(dt)
         s._keep_list_valid(itg.symplectic_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
                                                 self.rho_n, self.xs, self.corr, s.acc, s.drho, s.nl.pos_built,
-                                                s.bounds, *s.pistons(half=True)))
+                                                s.bounds, *s.pistons(half=True), s.rho_floor))
         s._rates()
         s._keep_list_valid(itg.symplectic_kick_drift(s.n_fluid, s.n_active, dt, p.pos, p.vel, p.rho, self.vel_n,
                                                      self.rho_n, self.xs, self.corr, s.xsph, s.acc, s.drho,
-                                                     s.nl.pos_built, s.bounds, *s.pistons()))
+                                                     s.nl.pos_built, s.bounds, *s.pistons(), s.rho_floor))
         return dt
 
 

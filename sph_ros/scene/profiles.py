@@ -16,7 +16,11 @@
   against 1.22 % with staggered rows at the same spacing (docs/stability.md). Its particles' masses are
   `hydrostatic` (each the start density times its volume, so that m / rho is the space it fills at
   t = 0) where the seed's are `uniform` (rho0 times the volume, as before): with uniform masses on a
-  hydrostatic start the water settles about 2 % over-pressured (docs/validation.md).
+  hydrostatic start the water settles about 2 % over-pressured (docs/validation.md). Its boundary particles'
+  densities never fall below rho0 (`boundary.density_floor`, as DualSPHysics floors them, so that a wall
+  pushes and never pulls): without the floor the wall rows above the water went into tension and drew
+  the water's top row through the walls (37 particles past the Yeh & Petroff flume's walls at 3 cm,
+  docs/validation.md).
 
 A field set in the scene (or by an override) wins over its profile.
 """
@@ -32,7 +36,8 @@ PROFILES = {
              ("time", "integrator"): "predictor_corrector",
              ("time", "cfl"): 0.2,
              ("boundary", "method"): "dbc",
-             ("boundary", "layout"): "staggered"},
+             ("boundary", "layout"): "staggered",
+             ("boundary", "density_floor"): False},
     "modern": {("resolution", "kernel"): "wendland_c2",
                ("resolution", "h_over_dx"): 1.414,
                ("physics", "density_diffusion"): 0.1,
@@ -42,7 +47,8 @@ PROFILES = {
                ("time", "integrator"): "symplectic",
                ("time", "cfl"): 0.3,
                ("boundary", "method"): "dbc",
-               ("boundary", "layout"): "lattice"},
+               ("boundary", "layout"): "lattice",
+               ("boundary", "density_floor"): True},
 }
 PROFILE_NAMES = tuple(PROFILES)
 

@@ -138,6 +138,7 @@ SCHEMA = {
         "method": F(str, None, choices=("dbc", "mdbc"), nullable=True),  # null: the profile's
         "velocity": F(str, "wall", choices=VELOCITY),  # mdbc: the wall's, or extrapolated no-slip / free-slip
         "layout": F(str, None, choices=("staggered", "lattice"), nullable=True),  # walls' rows; null: the profile's
+        "density_floor": F(bool, None, nullable=True),  # boundary densities >= rho0; null: the profile's
     },
     "tank": {"min": Vec(None), "max": Vec(None), "walls": ListOf(F(str, choices=WALLS), default=list(WALLS))},
     "fluid": ListOf({"min": Vec(), "max": Vec()}, min_len=1),

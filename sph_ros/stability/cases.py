@@ -200,9 +200,6 @@ def cases():
                                     "while the whole column bounces at 1.5% as mDBC replaces the start's boundary "
                                     "densities in the first 0.1 s (2.8% at 2 cm while the side walls' rows were "
                                     "fitted to the tank's height)"}
-    known_piston = {"modern": "2 fluid particles end up past the piston face by t = 2.2 s in 3 s (dx = 2 cm), 5 in "
-                              "the full 10 s; the seed's scheme keeps them out on this row",
-                    "modern + mDBC": ""}
     for label, extra in (("modern", []), ("modern + mDBC", ["boundary.method=mdbc"])):
         ov = ["physics.profile=modern", *extra]
         rows.append(Case(f"{label}: H = 0.6 m onto a wall", "scheme profiles", "tall_dam_break_wall",
@@ -213,7 +210,7 @@ def cases():
                          full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=known_still[label]))
         rows.append(Case(f"{label}: piston waves", "scheme profiles", "wave_flume",
                          f"the flume's piston waves under the {label} scheme", STABLE, both=ov,
-                         quick=["time.t_end=3.0"], checks=(NO_LEAK,), known=known_piston[label]))
+                         quick=["time.t_end=3.0"], checks=(NO_LEAK,)))
     rows.append(Case("1 cm wet bed, 3D", "thin layers", "wet_bed_3d",
                      "3D slice of the seed's 3D case: column onto a 1 cm wet bed, one particle deep", STABLE,
                      full=["resolution.dx=0.005"], checks=(_hammer(10), NO_LEAK)))
