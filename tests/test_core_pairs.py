@@ -196,12 +196,15 @@ def _by_pid(s, *arrays):
     return [a[:s.n_active][o].copy() for a in arrays]
 
 
+@pytest.mark.parametrize("floor", [False, True])
 @pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet", "symplectic"])
-def test_integrator_step_matches_its_equations(integrator):
+def test_integrator_step_matches_its_equations(integrator, floor):
     """One step of each integrator against its update written out with the direct-sum rates (2D, the
     modern scheme's options): Monaghan (1989) predictor-corrector, Monaghan (1994) Verlet (a leapfrog
-    step, then a first-order one), position Verlet."""
-    ov = _options("wendland_c2", "fourtakas", False) + [f"time.integrator={integrator}", "time.verlet_steps=2"]
+    step, then a first-order one), position Verlet; with boundary.density_floor, every boundary density
+    of each update at least rho0."""
+    ov = _options("wendland_c2", "fourtakas", False) + [f"time.integrator={integrator}", "time.verlet_steps=2",
+                                                        f"boundary.density_floor={'true' if floor else 'false'}"]
     s = _flowing(2, steps=41, overrides=ov)  # odd: Verlet's next step is a leapfrog one
     for _ in range(2):
         itg = s.integrator
@@ -223,30 +226,35 @@ def test_integrator_step_matches_its_equations(integrator):
         s.step()
         dt = s.dt
         fl = kind == FLUID
+        rho0 = s.setup.rho0
+
+        def floored(r):
+            return np.where(fl, r, np.maximum(r, rho0)) if floor else r
+
         x, v, rho = x0.copy(), v0.copy(), r0.copy()
         if integrator == "predictor_corrector":
             a, dr, xs = rates(x0, v0, r0)
-            xh, vh, rh = x0.copy(), v0.copy(), r0 + 0.5 * dt * dr
+            xh, vh, rh = x0.copy(), v0.copy(), floored(r0 + 0.5 * dt * dr)
             xh[fl] += 0.5 * dt * xs[fl]
             vh[fl] += 0.5 * dt * a[fl]
             a, dr, xs = rates(xh, vh, rh)
-            x[fl], v[fl], rho = x0[fl] + dt * xs[fl], v0[fl] + dt * a[fl], r0 + dt * dr
+            x[fl], v[fl], rho = x0[fl] + dt * xs[fl], v0[fl] + dt * a[fl], floored(r0 + dt * dr)
         elif integrator == "verlet":
             vm1, rm1 = extra
             a, dr, xs = rates(x0, v0, r0)
             euler = s.steps % 2 == 1  # the step just taken was number steps - 1
             x[fl] += dt * xs[fl] + 0.5 * dt * dt * a[fl]
             v[fl] = (v0[fl] + dt * a[fl]) if euler else (vm1[fl] + 2.0 * dt * a[fl])
-            rho = (r0 + dt * dr) if euler else (rm1 + 2.0 * dt * dr)
+            rho = floored((r0 + dt * dr) if euler else (rm1 + 2.0 * dt * dr))
         else:
             corr, a_last, dr_last = extra
-            xh, vh, rh = x0.copy(), v0.copy(), r0 + 0.5 * dt * dr_last
+            xh, vh, rh = x0.copy(), v0.copy(), floored(r0 + 0.5 * dt * dr_last)
             xh[fl] += 0.5 * dt * (v0[fl] + corr[fl])
             vh[fl] += 0.5 * dt * a_last[fl]
             a, dr, xs = rates(xh, vh, rh)
             v[fl] = v0[fl] + dt * a[fl]
             x[fl] = xh[fl] + 0.5 * dt * (v[fl] + 2.0 * (xs[fl] - vh[fl]) - corr[fl])
-            rho = r0 + dt * dr
+            rho = floored(r0 + dt * dr)
         got_x, got_v, got_r = _by_pid(s, s.p.pos, s.p.vel, s.p.rho)
         assert np.array_equal(np.sort(s.p.pid[:s.n_fluid]), fluid_pid)
         scale_v = np.abs(v0).max() + dt * np.abs(a).max()
