@@ -130,7 +130,8 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, cor
     x^{n+1/2} = x^n + dt/2 (v^n + XSPH correction), and the state the mid-step rates are evaluated
     with: v* = v^n + dt/2 a, rho^{n+1/2} = rho^n + dt/2 D from the last rates (an O(dt^2) estimate,
     which keeps the step second order). The pistons move to their mid-step state; the boundary's density
-    floor, bounds and the return value as in advance. With XSPH off (xs False) the correction is zero and corr is not read."""
+    floor, bounds and the return value as in advance. With XSPH off (xs False) the correction is zero and
+    corr is not read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
@@ -168,7 +169,8 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs
     correction now (XSPH velocity minus the velocity it was evaluated with) and k_old the one the first
     drift used: x^{n+1} - x^n then holds dt k, the correction at the half step (midpoint rule; with
     k_old alone the step would be first order). corr keeps k for the next drift. Pistons, the boundary's
-    density floor, bounds and the return value as in advance. With XSPH off (xs False) k = 0, and neither corr nor xsph is read."""
+    density floor, bounds and the return value as in advance. With XSPH off (xs False) k = 0, and neither
+    corr nor xsph is read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
     size = (n_active + nc - 1) // nc
