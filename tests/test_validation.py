@@ -109,10 +109,11 @@ def test_green_water_front_over_the_deck(report, profile):
         "+27 % and +19 % at 5 and 4 cm): the impact's acoustic transient. It read 41 N while the staggered rows of "
         "the column's faces put particles on its neighbouring faces at every edge, which held the bore off it"))),
     pytest.param("modern", marks=pytest.mark.xfail(strict=True, reason=(
-        "known today: under the modern profile the face-pressure plateau reads 6.7 N against 17.9 N at dx = 3 cm "
-        "(62 % low): next to a dynamic boundary the water stands back from the face and the boundary particles' "
+        "known today: under the modern profile the face-pressure plateau reads 7.1 N against 17.9 N at dx = 3 cm "
+        "(60 % low): next to a dynamic boundary the water stands back from the face and the boundary particles' "
         "own pressure carries most of the load, which the face estimate does not read; the momentum-exchange "
-        "estimate reads 17-18 N under both profiles (test below)")))])
+        "estimate reads 15.6 N (modern) and 17.7 N (seed) at 3 cm, and 16.4 N under modern at 2.25 cm (test "
+        "below)")))])
 def test_yeh_petroff_face_force(report, profile):
     # The digitized force scatters by +-2 N about its 18 N plateau (11 %); the SPH force rings at the
     # acoustic period of c0 = 10 sqrt(g H). At dx = 3 cm (4 particles across the column) we allow 40 % on
