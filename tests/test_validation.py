@@ -112,8 +112,8 @@ def test_green_water_front_over_the_deck(report, profile):
         "known today: under the modern profile the face-pressure plateau reads 7.1 N against 17.9 N at dx = 3 cm "
         "(60 % low): next to a dynamic boundary the water stands back from the face and the boundary particles' "
         "own pressure carries most of the load, which the face estimate does not read; the momentum-exchange "
-        "estimate reads 15.6 N (modern) and 17.7 N (seed) at 3 cm, and 16.4 N under modern at 2.25 cm (test "
-        "below)")))])
+        "estimate reads 20.2 N (modern) and 18.1 N (seed) at 3 cm, and within 8.3 % under modern at 2.25 cm "
+        "(test below)")))])
 def test_yeh_petroff_face_force(report, profile):
     # The digitized force scatters by +-2 N about its 18 N plateau (11 %); the SPH force rings at the
     # acoustic period of c0 = 10 sqrt(g H). At dx = 3 cm (4 particles across the column) we allow 40 % on
