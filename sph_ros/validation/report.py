@@ -65,7 +65,9 @@ def write_markdown(path, cases, rows, orders, meta, plots):
              "Wall time is the run's elapsed time after its first step (which includes Numba's compile or cache "
              "load), measurements included; particle-steps/s is the solver's alone. Errors are relative "
              "(dimensionless) unless the metric's name gives a unit. The observed order p fits error ~ dx^p "
-             "over the resolutions run (negative: the error grows as dx shrinks).", "",
+             "over the resolutions run (negative: the error grows as dx shrinks). \"past a face\": fluid particles "
+             "the guard found past a wall, structure or piston face during the run (a stable run may have some: "
+             "see docs/stability.md); \"lost\": fluid particles that left the domain and were removed.", "",
              "## The cheapest configuration within 5, 10 and 20 %", "",
              "Per case, the stable run with the least wall time whose headline error (the case's first metric) is "
              "within the threshold: profile, resolution and wall time.", "",
@@ -85,12 +87,14 @@ def write_markdown(path, cases, rows, orders, meta, plots):
         if case.seed:
             lines += [f"The seed reports: {case.seed}.", ""]
         lines += ["Metrics:", ""] + [f"- `{m}`: {d}" for m, d in case.metrics.items()] + [""]
-        head = ["profile", "resolution", "particles", "steps", "wall s", "particle-steps/s", "status"]
+        head = ["profile", "resolution", "particles", "steps", "wall s", "particle-steps/s", "status", "past a face",
+                "lost"]
         head += list(case.metrics)
         lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in mine:
             cells = [r["profile"], r["label"], str(r["particles"]), str(r["steps"]), _fmt(r["wall_time_s"]),
-                     _fmt(r["particle_steps_per_s"]), r["status"]] + [_fmt(r["errors"].get(m)) for m in case.metrics]
+                     _fmt(r["particle_steps_per_s"]), r["status"], str(r.get("penetrations", "")),
+                     str(r.get("lost", ""))] + [_fmt(r["errors"].get(m)) for m in case.metrics]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
         for prof, order in orders[case.name].items():

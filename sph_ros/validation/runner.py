@@ -26,7 +26,7 @@ def run_case(case, dx, out_dir, quick, profile, extra=()):
                  "overrides": overrides, "status": "failed", "reason": reason, "particles": 0, "fluid_particles": 0,
                  "steps": 0, "sim_time_s": 0.0, "wall_time_s": math.nan, "solver_wall_s": math.nan,
                  "compile_s": None, "particle_steps_per_s": None, "threads": None, "out": str(out_dir),
-                 "errors": {k: math.nan for k in case.metrics}, "values": {}}, None)
+                 "penetrations": None, "lost": None, "errors": {k: math.nan for k in case.metrics}, "values": {}}, None)
 
 
 def _run(case, dx, out_dir, t_end, overrides):
@@ -62,7 +62,9 @@ def _run(case, dx, out_dir, t_end, overrides):
            "sim_time_s": summary["sim_time_s"], "wall_time_s": wall - (summary["compile_s"] or 0.0),
            "solver_wall_s": summary["wall_time_s"],
            "compile_s": summary["compile_s"], "particle_steps_per_s": summary["particle_steps_per_s"],
-           "threads": summary["threads"], "out": str(out_dir)}
+           "threads": summary["threads"], "out": str(out_dir),
+           "penetrations": summary["boundary_penetrations"]["particles"],  # fluid particles found past a face
+           "lost": summary["particles"]["removed"]}  # fluid particles that left the domain
     try:
         ev = case.evaluate(scene, sim.records, tracks)
     except Exception as e:  # a failed run may leave too few records to evaluate
