@@ -57,6 +57,11 @@ def write_json(path, cases, rows, orders, meta):
     path.write_text(json.dumps(doc, indent=2, default=float, allow_nan=True))
 
 
+def _count(n):
+    """A particle count for the tables; blank where the run never started (None)."""
+    return "" if n is None else str(n)
+
+
 def write_markdown(path, cases, rows, orders, meta, plots):
     lines = ["# Validation report", "",
              f"`{meta['command']}` — {meta['mode']} resolutions, profiles {', '.join(meta['profiles'])}, "
@@ -93,8 +98,8 @@ def write_markdown(path, cases, rows, orders, meta, plots):
         lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in mine:
             cells = [r["profile"], r["label"], str(r["particles"]), str(r["steps"]), _fmt(r["wall_time_s"]),
-                     _fmt(r["particle_steps_per_s"]), r["status"], str(r.get("penetrations", "")),
-                     str(r.get("lost", ""))] + [_fmt(r["errors"].get(m)) for m in case.metrics]
+                     _fmt(r["particle_steps_per_s"]), r["status"], _count(r.get("penetrations")),
+                     _count(r.get("lost"))] + [_fmt(r["errors"].get(m)) for m in case.metrics]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
         for prof, order in orders[case.name].items():
