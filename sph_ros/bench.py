@@ -80,7 +80,7 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
     from .core.particles import FLUID, ParticleSet
     from .core.solver import Solver
     from .scene import load_scene
-    from .scene.geometry import build_setup
+    from .scene.geometry import build_setup, particle_masses
 
     pos_c, vel_c, rho_c = _coarse_state(dim, dx_c, out)
     dx = dx_c / k
@@ -99,8 +99,7 @@ def _flowing_solver(dim, dx_c, k, out, seed=1, overrides=()):
     m = len(offs)
     n = len(pos)
     rho = np.repeat(rho_c, m)
-    # the scene's physics.mass: rho0 or each child's density (the parent's) times its volume dx^d
-    mass = (rho if scene.physics.mass == "hydrostatic" else np.full(n, scene.physics.rho0)) * dx ** dim
+    mass = particle_masses(scene.physics, rho, np.full(n, dx ** dim))  # each child's density is its parent's
     fluid = ParticleSet(pos=pos, vel=np.repeat(vel_c, m, axis=0), rho=rho, mass=mass,
                         h=np.full(n, h), kind=np.zeros(n, np.int8), body=np.full(n, -1, np.int32),
                         normal=np.zeros((n, dim)), area=np.zeros(n), depth=np.zeros(n), relax=np.zeros(n, np.int8),

@@ -112,6 +112,9 @@ class Solver:
         self.velocity_mode = mdbc.VELOCITY.index(setup.boundary_velocity)
         self.relaxing = bool(parts.relax.any())
         self.solids = setup.solids if setup.solids is not None else SolidRegions.none(self.dim)  # for the guard
+        # the position updates keep every boundary particle's density at or above this (0: no floor); with
+        # a floor a dynamic boundary cannot pull the water in at its waterline (DualSPHysics floors so)
+        self.rho_floor = setup.rho0 if setup.density_floor else 0.0
         self.reset()
 
     def reset(self):
@@ -161,9 +164,6 @@ class Solver:
         self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
         self.near = np.zeros(self.grid.ncells, np.uint64)  # per cell: the solids a particle there may be inside
         self.bound = math.inf  # the time-step bound of the last rates (before the CFL factor)
-        # the position updates keep every boundary particle's density at or above this (0: no floor); with
-        # a floor a dynamic boundary cannot pull the water in at its waterline (DualSPHysics floors so)
-        self.rho_floor = self.setup.rho0 if self.setup.density_floor else 0.0
         self._rebuild()
         self.integrator.start(self)
 

@@ -141,6 +141,12 @@ class _Builder:
         return top
 
 
+def particle_masses(physics, rho, vol):
+    """Each particle's mass from its start density rho and its volume vol: rho0 vol (physics.mass
+    `uniform`) or rho vol (`hydrostatic`)."""
+    return (rho if physics.mass == "hydrostatic" else physics.rho0) * vol
+
+
 def build_setup(scene):
     """Scene -> SolverSetup with every particle in place, densities hydrostatic (seed eq. 17), masses rho0
     times each particle's volume (physics.mass `uniform`) or its start density times it (`hydrostatic`:
@@ -167,8 +173,8 @@ def build_setup(scene):
         h = bld.h if kind == FLUID else boundary_h(scene, ds)
         rho = hydrostatic_density(depth, rho0, g, b, gamma) if g > 0 else np.full(n, rho0)
         sets.append(ParticleSet(
-            pos=pts.astype(np.float64), vel=np.zeros((n, dim)), rho=rho,
-            mass=(rho if phys.mass == "hydrostatic" else rho0) * vol, h=np.full(n, h),
+            pos=pts.astype(np.float64), vel=np.zeros((n, dim)), rho=rho, mass=particle_masses(phys, rho, vol),
+            h=np.full(n, h),
             kind=np.full(n, kind, np.int8), body=np.full(n, body, np.int32), normal=nrm.astype(np.float64),
             area=area.astype(np.float64), depth=behind.astype(np.float64), relax=np.full(n, 1 if relax else 0, np.int8),
             pos0=pts.astype(np.float64), pid=np.zeros(n, np.int64)))
