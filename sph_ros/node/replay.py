@@ -9,7 +9,9 @@ CDR bytes are republished as they are (no decoding), each topic with the QoS the
 topics the solver subscribes to are left out unless --include-commands, so that a replay beside a
 running solver does not drive its paddle. The log's names are absolute: remap them with
 `--ros-args -r /sph/particles:=/replay/particles`. If the log has no /clock, one is published at each
-message's log time."""
+message's log time. Before it exits, each reliable subscriber has up to ACK_WAIT_S per topic to acknowledge
+the last messages: a replay that closed its publishers at once lost the tail of a reliable topic now and
+then (one run in three of tests/test_replay.py)."""
 import signal
 import sys
 import time
@@ -17,6 +19,9 @@ from pathlib import Path
 
 from ..io import topics as tp
 from ..io.mcap_log import read_messages
+
+
+ACK_WAIT_S = 5.0  # per publisher, at the end: what a reliable subscriber is given to acknowledge the tail
 
 
 def add_arguments(p):
@@ -60,6 +65,7 @@ def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None, include_co
 
     ros_env.apply_defaults()
     import rclpy
+    from rclpy.duration import Duration
     from rclpy.signals import SignalHandlerOptions
 
     from ..io import messages as msg
@@ -104,6 +110,9 @@ def republish(folder, rate=1.0, loop=False, wait=1.0, domain_id=None, include_co
     finally:
         for s, h in old.items():
             signal.signal(s, h)
+        if not stop:  # let the subscribers acknowledge the last reliable messages before the publishers go
+            for p in pubs.values():
+                p.wait_for_all_acked(Duration(seconds=ACK_WAIT_S))
         node.destroy_node()
         rclpy.shutdown(context=ctx)
     return sent
