@@ -4,9 +4,10 @@ Nothing is time-stepped: these test the measurement, not the solver (the validat
 import numpy as np
 import pytest
 
-from sph_ros.core.particles import STRUCTURE
+from sph_ros.core.particles import PISTON, STRUCTURE
 from sph_ros.core.solver import Solver
 from sph_ros.measure import Measurements
+from sph_ros.measure.sampler import force_profile
 from sph_ros.scene import load_scene
 from sph_ros.scene.geometry import build_setup
 
@@ -130,7 +131,7 @@ def test_force_and_moment_on_a_wall_are_hydrostatic(dx):
     # water below them, some rho0 g h over a height h, an excess O(rho0 g h^2) on rho0 g H^2 / 2, i.e.
     # (h/H)^2 relative, and 3 times that on the moment, whose arm there is H instead of H/3.
     sc, s, m = still_tank(dx, structures=[WALL])
-    force, moment = m.sample()["structures"]["wall"]
+    force, moment = m.sample()["structures_fluid_side"]["wall"]
     rel = (1.3 * dx / H) ** 2
     assert force[0] == pytest.approx(0.5 * RHO * G * H ** 2, rel=rel)
     assert moment[1] == pytest.approx(RHO * G * H ** 3 / 6, rel=4 * rel)
@@ -147,7 +148,8 @@ def test_force_per_unit_height_on_a_wall_is_hydrostatic(dx):
     # so the reading is off by at most rho0 g h there (the bound of the box test below).
     sc, s, m = still_tank(dx, structures=[WALL])
     rec = m.sample()
-    z, f = rec["structure_profiles"]["wall"]
+    z = m.profile_z[0]
+    f = force_profile(*m._particle_loads(STRUCTURE, 0, fluid_side=True), m.profile_edges[0])
     h = 1.3 * dx
     dz = np.diff(m.profile_edges[0])
     assert dz == pytest.approx(np.full(len(z), dx))  # 0.7 m of wall in rows of dx
@@ -157,7 +159,7 @@ def test_force_per_unit_height_on_a_wall_is_hydrostatic(dx):
     assert inner.sum() >= 3
     np.testing.assert_allclose(f[inner, 0], exact[inner], rtol=2e-3)
     assert np.all(f[z > H + 2 * h, 0] == 0.0)  # no water within the kernel's reach: no load
-    force, _ = rec["structures"]["wall"]
+    force, _ = rec["structures_fluid_side"]["wall"]
     np.testing.assert_allclose((f * dz[:, None]).sum(axis=0), force, rtol=1e-12, atol=1e-9)
 
 
@@ -187,7 +189,7 @@ def test_force_on_a_submerged_box_is_the_weight_of_the_water_above_it(dx):
     # pressure is a kernel average over the water within 2h in front of the face, whose centroid lies
     # within h of it: the pressure read differs by at most rho0 g h, the force by rho0 g h x 0.2.
     sc, s, m = still_tank(dx, structures=[BOX])
-    force, moment = m.sample()["structures"]["box"]
+    force, moment = m.sample()["structures_fluid_side"]["box"]
     exact = -RHO * G * (H - 0.1) * 0.2
     assert abs(force[2] - exact) < RHO * G * 1.3 * dx * 0.2
     assert abs(force[0]) < 2e-3 * abs(exact)  # the sides cancel, to the rounding of the lattice
@@ -198,7 +200,7 @@ def test_force_on_a_submerged_box_in_3d():
     box = {"name": "box", "min": [0.2, 0.1, 0.0], "max": [0.4, 0.2, 0.1], "reference_point": [0.3, 0.15, 0.0]}
     dx = 0.025
     sc, s, m = still_tank(dx, structures=[box], dim=3)
-    force, moment = m.sample()["structures"]["box"]
+    force, moment = m.sample()["structures_fluid_side"]["box"]
     exact = -RHO * G * (H - 0.1) * 0.2 * 0.1
     assert abs(force[2] - exact) < RHO * G * 1.3 * dx * 0.2 * 0.1
     assert np.all(np.abs(force[:2]) < 5e-3 * abs(exact))  # the sides cancel, to the lattice's rounding
@@ -209,7 +211,7 @@ def test_a_dry_face_behind_a_thin_wall_carries_no_load():
     # must not load its back face, or the net force would vanish.
     thin = {"name": "wall", "min": [1.0, 0.0], "max": [1.05, 0.7]}
     sc, s, m = still_tank(0.025, structures=[thin])
-    force, _ = m.sample()["structures"]["wall"]
+    force, _ = m.sample()["structures_fluid_side"]["wall"]
     assert force[0] == pytest.approx(0.5 * RHO * G * H ** 2, rel=0.01)
 
 
@@ -219,14 +221,14 @@ def test_piston_force_is_the_hydrostatic_thrust():
     dx = 0.025
     wm = {"name": "piston", "x": 0.0, "script": {"kind": "none"}, "limits": {"stroke": 0.1}}
     sc, s, m = still_tank(dx, wavemakers=[wm])
-    _, _, force = m.sample()["wavemakers"]["piston"]
+    force = m.fluid_side_loads(PISTON, 0, np.zeros(3))[0][0]
     assert abs(force + 0.5 * RHO * G * H ** 2) < RHO * G * H * dx
 
 
 def test_loads_only_count_the_body_asked_for():
     sc, s, m = still_tank(0.025, structures=[WALL, BOX])
-    f_wall, _ = m.body_loads(STRUCTURE, 0, np.zeros(3))
-    f_box, _ = m.body_loads(STRUCTURE, 1, np.zeros(3))
+    f_wall, _ = m.fluid_side_loads(STRUCTURE, 0, np.zeros(3))
+    f_box, _ = m.fluid_side_loads(STRUCTURE, 1, np.zeros(3))
     assert f_wall[0] > 0 and abs(f_wall[2]) < 1e-9
     assert f_box[2] < 0 and abs(f_box[0]) < 2e-3 * abs(f_box[2])
 
@@ -243,7 +245,7 @@ def test_force_on_a_submerged_cylinder_is_the_weight_of_the_water_above_it(dx):
     # in front of the face, its centroid within h of it: the pressure read is within rho0 g h, the force
     # within rho0 g h pi R^2.
     sc, s, m = still_tank(dx, structures=[PILE], dim=3)
-    force, moment = m.sample()["structures"]["pile"]
+    force, moment = m.sample()["structures_fluid_side"]["pile"]
     exact = -RHO * G * (H - PILE_TOP) * np.pi * PILE_R ** 2
     assert abs(force[2] - exact) < RHO * G * 1.3 * dx * np.pi * PILE_R ** 2
     assert np.all(np.abs(force[:2]) < 2e-3 * abs(exact))  # the curved face cancels (rings of equal pitch)
@@ -289,7 +291,7 @@ def test_force_on_a_cylinder_against_a_direct_sum_over_every_fluid_particle():
     direct = -(pb * ab)[:, None] * nb
     r3, fb = m._particle_loads(STRUCTURE, 0)
     np.testing.assert_allclose(fb, direct, rtol=1e-9, atol=1e-9 * np.abs(direct).max())
-    force, _ = m.sample()["structures"]["pile"]
+    force, _ = m.sample()["structures_fluid_side"]["pile"]
     np.testing.assert_allclose(force, direct.sum(axis=0), rtol=1e-9, atol=1e-9 * np.abs(direct).sum())
 
 
@@ -297,7 +299,7 @@ def test_loads_of_a_box_and_a_cylinder_side_by_side():
     # Each body's force counts its own particles only: the pile's and the box's weights of water above.
     box = {"name": "box", "min": [0.05, 0.05, 0.0], "max": [0.15, 0.25, 0.1]}
     sc, s, m = still_tank(0.025, structures=[box, PILE], dim=3)
-    rec = m.sample()["structures"]
+    rec = m.sample()["structures_fluid_side"]
     exact_box = -RHO * G * (H - 0.1) * 0.1 * 0.2
     exact_pile = -RHO * G * (H - PILE_TOP) * np.pi * PILE_R ** 2
     assert abs(rec["box"][0][2] - exact_box) < RHO * G * 1.3 * 0.025 * 0.1 * 0.2

@@ -104,7 +104,7 @@ def test_100000_samples_keep_rss_flat(tmp_path, monkeypatch):
         clock["t"] += 1e-4
         return {"t": clock["t"], "gauges": {"g1": (0.5, 0.0, 1e-3)}, "probes": {"p": np.array([0.1, 0.0, 0.2])},
                 "pressure_probes": {}, "structures": {"s": (np.array([1.0, 0.0, 2.0]), np.zeros(3))},
-                "structures_pair": {"s": (np.array([1.0, 0.0, 2.0]), np.zeros(3))},
+                "structures_fluid_side": {"s": (np.array([1.0, 0.0, 2.0]), np.zeros(3))},
                 "structure_profiles": {"s": (z, f)}, "wavemakers": {}}
 
     monkeypatch.setattr(sim.measure, "sample", sample)

@@ -52,8 +52,9 @@ def test_every_case_runs_at_three_resolutions_and_is_reported(report):
 @BOTH
 def test_hydrostatics(report, profile):
     # Exact answers; the run starts from the hydrostatic density but not from the equilibrium of the
-    # discrete boundary, and sloshes: at dx = H/40 we allow 2 h/H (8 %) on the forces, whose face
-    # pressures are kernel averages within h of the face, 2 % on the probes, and h/10 on the surface.
+    # discrete boundary, and sloshes: at dx = H/40 we allow 2 h/H (8 %) on the forces, which read the
+    # water's pressure within a kernel of the face (under DBC a wall's corner share goes to the bed's
+    # particles beside its foot), 2 % on the probes, and h/10 on the surface.
     _, doc = report
     r = finest(doc, "hydrostatic_2d", profile)
     h = h_over_dx(profile) * r["dx"]
@@ -103,21 +104,12 @@ def test_green_water_front_over_the_deck(report, profile):
     assert r["errors"]["front_speed_vs_2sqrt_gH0"] < 0.5
 
 
-@pytest.mark.parametrize("profile", [
-    pytest.param("seed", marks=pytest.mark.xfail(strict=True, reason=(
-        "known today: under the seed's scheme the face-pressure peak reads 59 N against 33.1 N at dx = 3 cm (+79 %; "
-        "+27 % and +19 % at 5 and 4 cm): the impact's acoustic transient. It read 41 N while the staggered rows of "
-        "the column's faces put particles on its neighbouring faces at every edge, which held the bore off it"))),
-    pytest.param("modern", marks=pytest.mark.xfail(strict=True, reason=(
-        "known today: under the modern profile the face-pressure plateau reads 7.1 N against 17.9 N at dx = 3 cm "
-        "(60 % low): next to a dynamic boundary the water stands back from the face and the boundary particles' "
-        "own pressure carries most of the load, which the face estimate does not read; the momentum-exchange "
-        "estimate reads 20.2 N (modern) and 18.1 N (seed) at 3 cm, and within 8.3 % under modern at 2.25 cm "
-        "(test below)")))])
-def test_yeh_petroff_face_force(report, profile):
-    # The digitized force scatters by +-2 N about its 18 N plateau (11 %); the SPH force rings at the
-    # acoustic period of c0 = 10 sqrt(g H). At dx = 3 cm (4 particles across the column) we allow 40 % on
-    # the peak and the plateau.
+@BOTH
+def test_yeh_petroff_force(report, profile):
+    # The wrench topic's force (under DBC the momentum the water exchanges with the column's particles)
+    # against the digitized force, which scatters by +-2 N about its 18 N plateau (11 %); the SPH force
+    # rings at the acoustic period of c0 = 10 sqrt(g H). At dx = 3 cm (4 particles across the column) we
+    # allow 40 % on the peak and the plateau.
     _, doc = report
     r = finest(doc, "yeh_petroff_dry_3d", profile)
     assert r["errors"]["peak_force"] < 0.4
@@ -131,13 +123,21 @@ def test_yeh_petroff_velocity(report, profile):
     assert finest(doc, "yeh_petroff_dry_3d", profile)["errors"]["velocity_rms"] < 0.3
 
 
-@BOTH
-def test_yeh_petroff_momentum_exchange_plateau(report, profile):
-    # The load the simulated water feels (the momentum it exchanges with the column's particles through
-    # the pair terms) against the same digitized plateau, with the same 40 % allowance at dx = 3 cm as above.
+@pytest.mark.parametrize("profile", [
+    pytest.param("seed", marks=pytest.mark.xfail(strict=True, reason=(
+        "known today: under the seed's scheme the one-sided fluid average's peak reads 59 N against 33.1 N at "
+        "dx = 3 cm (+79 %): the impact's acoustic transient in the water's own pressure"))),
+    pytest.param("modern", marks=pytest.mark.xfail(strict=True, reason=(
+        "known today: under the modern profile the one-sided fluid average's plateau reads 7.1 N against 17.9 N "
+        "at dx = 3 cm (60 % low): next to a dynamic boundary the water stands back from the face and the boundary "
+        "particles' own pressure carries most of the load, which this estimate does not read (the wrench "
+        "topic's, the test above, does)")))])
+def test_yeh_petroff_fluid_side_force(report, profile):
+    # The records' second estimate, with the allowance of the wrench topic's above.
     _, doc = report
     r = finest(doc, "yeh_petroff_dry_3d", profile)
-    assert r["errors"]["plateau_force_momentum"] < 0.4
+    assert r["errors"]["peak_force_fluid_side"] < 0.4
+    assert r["errors"]["plateau_force_fluid_side"] < 0.4
 
 
 @BOTH

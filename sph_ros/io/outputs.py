@@ -218,12 +218,9 @@ def flatten(rec):
             row[f"structure.{name}.F{axis}"] = float(c)
         for axis, c in zip("xyz", moment):
             row[f"structure.{name}.M{axis}"] = float(c)
-    for name, (force, _) in rec.get("structures_fluid_side", {}).items():  # mDBC: the second estimate
+    for name, (force, _) in rec.get("structures_fluid_side", {}).items():  # the second estimate
         for axis, c in zip("xyz", force):
             row[f"structure.{name}.F{axis}_fluid_side"] = float(c)
-    for name, (force, _) in rec.get("structures_pair", {}).items():  # DBC: the pair (momentum) estimate
-        for axis, c in zip("xyz", force):
-            row[f"structure.{name}.F{axis}_pair"] = float(c)
     for name, (x, u, f) in rec["wavemakers"].items():
         row[f"wavemaker.{name}.x"], row[f"wavemaker.{name}.u"], row[f"wavemaker.{name}.force"] = x, u, f
     return row

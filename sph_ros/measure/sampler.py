@@ -205,10 +205,26 @@ class Measurements:
                     np.stack([fb[:, 0], np.zeros(len(fb)), fb[:, 1]], axis=1))
         return pos, fb
 
+    def loads(self, kind, body, press=None, face=None):
+        """Positions r_b (in 3D) and forces F_b of the estimate the records' `structures`, the wavemakers'
+        force and the wrench topics carry: under mDBC the corrected boundary values at the face points
+        (_particle_loads), under DBC the momentum the water exchanges with the body's particles
+        (_pair_particle_loads: the one-sided fluid average misses the share the boundary particles' own
+        pressure carries, 82 % of the Yeh & Petroff plateau under the modern profile). press, face as for
+        _particle_loads."""
+        if self.solver.ghost is not None:
+            return self._particle_loads(kind, body, press=press, face=face)
+        return self._pair_particle_loads(kind, body, press)
+
     def body_loads(self, kind, body, ref, press=None, face=None):
-        """Force F = sum F_b over the wetted-row boundary particles of a body and its moment about ref
-        (N and N m; per metre of width in 2D); press, face as for _particle_loads."""
-        return resultant(*self._particle_loads(kind, body, press=press, face=face), ref)
+        """Force F = sum F_b of a body (the estimate of `loads`) and its moment about ref (N and N m; per
+        metre of width in 2D)."""
+        return resultant(*self.loads(kind, body, press, face), ref)
+
+    def fluid_side_loads(self, kind, body, ref, press=None):
+        """The second estimate under both boundary methods: F and its moment from the one-sided fluid
+        average of face_pressures at the body's wetted-row particles."""
+        return resultant(*self._particle_loads(kind, body, fluid_side=True, press=press), ref)
 
     def profile_bins(self, k):
         """Edges of the height bins of structure k's force profile: its height [min z, max z] cut into
@@ -226,21 +242,16 @@ class Measurements:
         press = s.pressures()
         face = s.face_pressures() if s.ghost is not None and (self.structures or self.wavemakers) else None
         rec = {"t": s.t, "gauges": {}, "probes": {}, "pressure_probes": {}, "structures": {},
-               "structure_profiles": {}, "wavemakers": {}}
+               "structures_fluid_side": {}, "structure_profiles": {}, "wavemakers": {}}
         if len(self.gauges):
             eta = self.surfaces(self.gauge_columns, press) - self.still_levels
             for k, (name, x, y) in enumerate(self.gauge_points):
                 rec["gauges"][name] = (x, y, float(eta[k]))
         self._sample_probes(rec, press)
         for k, st in enumerate(self.structures):
-            r, fb = self._particle_loads(STRUCTURE, k, press=press, face=face)
+            r, fb = self.loads(STRUCTURE, k, press, face)
             rec["structures"][st.name] = resultant(r, fb, self.references[k])
-            if s.ghost is not None:  # the second estimate: the one-sided fluid average
-                rec.setdefault("structures_fluid_side", {})[st.name] = resultant(
-                    *self._particle_loads(STRUCTURE, k, fluid_side=True, press=press), self.references[k])
-            else:  # DBC: the momentum the water exchanges with the body's particles (_pair_particle_loads)
-                rec.setdefault("structures_pair", {})[st.name] = resultant(
-                    *self._pair_particle_loads(STRUCTURE, k, press), self.references[k])
+            rec["structures_fluid_side"][st.name] = self.fluid_side_loads(STRUCTURE, k, self.references[k], press)
             if self.profiles:
                 rec["structure_profiles"][st.name] = (self.profile_z[k], force_profile(r, fb, self.profile_edges[k]))
         for k, wm in enumerate(self.wavemakers):

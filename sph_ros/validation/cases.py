@@ -343,28 +343,24 @@ def _yeh_petroff(scene, records, tracks):
     plateau_ref = mt.window_mean(tf, fr, rise_ref + PLATEAU[0], rise_ref + PLATEAU[1])
     ta, fs, shift, near, peak, plateau = _aligned_force(t, fx, tf, fr)
     z, profile, at_peak = _peak_profile(records, t, fs, near)
-    # the second estimate under dynamic boundaries: the momentum the water exchanges with the column
-    if records and "structures_pair" in records[0]:
-        _, fxm = mt.series(records, "structures_pair", "column", 0, 0)
-        tm, fm, _, _, peak_m, plateau_m = _aligned_force(t, fxm, tf, fr)
-    else:
-        tm, fm, peak_m, plateau_m = t, None, float("nan"), float("nan")
+    # the second estimate: the one-sided fluid average at the column's face particles
+    _, fxm = mt.series(records, "structures_fluid_side", "column", 0, 0)
+    tm, fm, _, _, peak_m, plateau_m = _aligned_force(t, fxm, tf, fr)
     arrive = mt.first_crossing(t, u, U_ARRIVAL)
     ushift = float(tu[0]) - arrive
     sel = tu <= U_WINDOW
     uu = np.interp(tu[sel], t + ushift, np.nan_to_num(u))
     errors = {"peak_force": abs(peak / peak_ref - 1.0), "plateau_force": abs(plateau / plateau_ref - 1.0),
               "velocity_rms": mt.rms(uu - ur[sel]) / float(np.mean(ur[sel])),
-              "peak_force_momentum": abs(peak_m / peak_ref - 1.0),
-              "plateau_force_momentum": abs(plateau_m / plateau_ref - 1.0)}
-    lines = [("SPH F_x, face pressures (0.05 s mean)", ta.tolist(), fs.tolist())]
-    if fm is not None:
-        lines.append(("SPH F_x, momentum exchange (0.05 s mean)", tm.tolist(), fm.tolist()))
-    lines.append(("SPH 10 u", (t + ushift).tolist(), (10 * np.nan_to_num(u)).tolist()))
+              "peak_force_fluid_side": abs(peak_m / peak_ref - 1.0),
+              "plateau_force_fluid_side": abs(plateau_m / plateau_ref - 1.0)}
+    lines = [("SPH F_x, the wrench topic's (0.05 s mean)", ta.tolist(), fs.tolist()),
+             ("SPH F_x, one-sided fluid average (0.05 s mean)", tm.tolist(), fm.tolist()),
+             ("SPH 10 u", (t + ushift).tolist(), (10 * np.nan_to_num(u)).tolist())]
     return {"errors": errors,
             "values": {"peak_force_N": peak, "peak_force_ref_N": peak_ref, "plateau_force_N": plateau,
                        "plateau_force_ref_N": plateau_ref, "force_shift_s": shift, "velocity_shift_s": ushift,
-                       "peak_force_momentum_N": peak_m, "plateau_force_momentum_N": plateau_m,
+                       "peak_force_fluid_side_N": peak_m, "plateau_force_fluid_side_N": plateau_m,
                        "force_rise_sim_s": rise_ref - shift, **at_peak},
             "curves": {"xlabel": "t [s], reference time origin (aligned)", "ylabel": "F_x [N]  |  10 u [m/s]",
                        "lines": lines,
@@ -457,16 +453,18 @@ CASES = [
     Case("yeh_petroff_dry_3d", "3D dam break onto a tall column (Yeh & Petroff), dry bed",
          config_dir() / "seed" / "yeh_petroff_dry_3d.yaml",
          "Yeh & Petroff force on the column and velocity at the probe (digitized, Raad & Bidoae 2005)",
-         {"peak_force": "|F_peak / 33.1 N - 1|, F_x smoothed over 0.05 s, series aligned where F_x first "
-                        "reaches 3.3 N (10 % of the reference peak)",
+         {"peak_force": "|F_peak / 33.1 N - 1|, F_x (the wrench topic's: under DBC the momentum the water "
+                        "exchanges with the column's particles, under mDBC the corrected boundary pressures) "
+                        "smoothed over 0.05 s, series aligned where F_x first reaches 3.3 N (10 % of the "
+                        "reference peak)",
           "plateau_force": "|mean F_x / mean F_ref - 1| over 0.15-0.45 s after that rise",
           "velocity_rms": "RMS of u_SPH - u_exp over the first 0.62 s of data / their mean, aligned where u "
                           "first reaches 0.5 m/s",
-          "peak_force_momentum": "as peak_force, with F_x the momentum the water exchanges with the column's "
-                                 "particles through the pair terms (dynamic boundary only; the face-pressure "
-                                 "estimate reads the water's pressure alone, which next to a dynamic boundary "
-                                 "carries a profile-dependent share of the load)",
-          "plateau_force_momentum": "as plateau_force, with the momentum-exchange F_x"},
+          "peak_force_fluid_side": "as peak_force, with F_x the second estimate: the one-sided fluid average "
+                                   "of the water's pressure in front of each face particle (next to a dynamic "
+                                   "boundary it misses the share of the load the boundary particles' own "
+                                   "pressure carries)",
+          "plateau_force_fluid_side": "as plateau_force, with the one-sided fluid average's F_x"},
          quick=[0.05, 0.04, 0.03], full=[0.04, 0.03, 0.0225], t_end_quick=0.9, t_end_full=1.0,
          seed="force and velocity curves in close agreement with the experiment (figures only)",
          extra_overrides=lambda dx: [f"structures[0].dx={dx / 2:.6g}"], evaluate=_yeh_petroff),
