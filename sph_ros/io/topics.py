@@ -194,7 +194,10 @@ REGISTRY = (
           content=_absolute_pressure, mirror=lambda rr, t, pa, name: rr.scalar(t, f"pressure/{name}", pa),
           unpack=lambda d: d.fluid_pressure),
     Topic("wrenches", "sph/structures/{name}/wrench", msg.TYPES["wrench_stamped"], "record",
-          "force (N; N/m in 2D) and moment about the structure's reference point, in frame `<name>` (origin there)",
+          "force (N; N/m in 2D) and moment about the structure's reference point, in frame `<name>` (origin there): "
+          "under DBC the momentum the water exchanges with the structure's particles, under mDBC the corrected "
+          "boundary pressures over its faces (`docs/validation.md`, Measurements; the one-sided fluid average is "
+          "`structure.<name>.F*_fluid_side` in measurements.csv)",
           _named("structures"), _wrench, rate="wrenches", series="forces", content=_wrench_values,
           mirror=_mirror_wrench, unpack=_unpack_wrench),
     Topic("commands", "sph/wavemaker/{name}/command", msg.TYPES["float64"], "command",
