@@ -25,13 +25,19 @@ _VIRIDIS = np.array([
     [34, 168, 132], [68, 191, 112], [122, 209, 81], [189, 223, 38], [253, 231, 37]], dtype=float)
 
 
+#: viridis at 256 levels, linear between the samples above: one table lookup per point
+_LUT = np.stack([np.interp(np.linspace(0.0, 1.0, 256), np.linspace(0.0, 1.0, len(_VIRIDIS)), _VIRIDIS[:, c])
+                 for c in range(3)], axis=-1).astype(np.uint8)
+
+
 def colormap(values: np.ndarray, value_range: tuple[float, float] | None = None) -> np.ndarray:
-    """Viridis RGB (N, 3) uint8; ``value_range`` defaults to the values' min and max."""
+    """Viridis RGB (N, 3) uint8 at 256 levels; ``value_range`` defaults to the values' min and max; NaN
+    takes the lowest colour."""
     v = np.asarray(values, dtype=float)
     lo, hi = value_range if value_range is not None else (np.nanmin(v), np.nanmax(v)) if v.size else (0, 1)
-    x = np.nan_to_num((v - lo) / (hi - lo) if hi > lo else np.zeros_like(v), nan=0.0)
-    grid = np.linspace(0.0, 1.0, len(_VIRIDIS))
-    return np.stack([np.interp(x, grid, _VIRIDIS[:, c]) for c in range(3)], axis=-1).astype(np.uint8)
+    scale = 255.0 / (hi - lo) if hi > lo else 0.0
+    level = np.nan_to_num((v - lo) * scale + 0.5, nan=0.0)
+    return _LUT[np.clip(level, 0.0, 255.0).astype(np.intp)]
 
 
 class RerunLog:
