@@ -517,7 +517,7 @@ def markdown(r):
         lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
     sc = r["scheme_cost"]
     lines += ["", f"What the kernel, delta-SPH, XSPH and mDBC cost (2D dx = {sc['dx']:.4g}, {sc['particles']} "
-                  "particles, the modern profile otherwise (symplectic, h = sqrt(2) dx), 2 threads; the variants in "
+                  "particles, the modern profile otherwise (symplectic, h = 1.5 dx), 2 threads; the variants in "
                   f"turns, {sc['steps_per_window']} steps each, {sc['rounds']} rounds; medians, and the median over "
                   "the rounds of each variant's step against its base's in the same round):", "",
               "| variant | ms per rate evaluation | ms per step | per step against the variant without its last option "

@@ -108,22 +108,16 @@ def test_boundary_pressure_from_a_hydrostatic_field_is_hydrostatic(profile):
     np.testing.assert_allclose(faces, 1.0, atol=1e-3)
 
 
-MODERN_OFFSET = ("known today: under the modern profile the wetted-row pressure reads 1.3 % above rho0 g (H - z) on "
-                 "time average (0.2-0.6 s) at dx = 2 cm, not the issue's 1 %. With uniform masses on the hydrostatic "
-                 "start it read 2.8 % (the water settled over-pressured by about 2 g H / c0^2); the profile's "
-                 "hydrostatic masses remove that part. The rest goes with the kernel: Wendland C2 at h = 1.414 dx has "
-                 "a lattice gradient moment of 0.992, so the discrete pressure gradient reads 0.8 % short and the "
-                 "water settles with a steeper one (the cubic spline at 1.3 dx: 1.011, and -0.4 % here; "
-                 "docs/validation.md)")
-
-
 @pytest.mark.parametrize("overrides", [
     pytest.param(["physics.profile=seed", "physics.mass=hydrostatic"], id="seed-hydrostatic-mass"),
-    pytest.param(["physics.profile=modern"], id="modern", marks=pytest.mark.xfail(strict=True, reason=MODERN_OFFSET)),
+    pytest.param(["physics.profile=modern"], id="modern"),
 ])
 def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic(overrides):
     # rho0 g (H - z), averaged over 0.2-0.6 s, at every wetted-row bottom particle away from the corners
-    # and at their face points, within 1 % (the figure).
+    # and at their face points, within 1 % (the figure). What a weakly compressible column settles
+    # to lies above it by about g H / (2 c0^2) at the bed (0.5 % at c0 = 10 sqrt(g H)), and by 1 - M more
+    # where the kernel's lattice gradient moment M falls short of 1 (Wendland C2: 0.991 at sqrt(2) dx, which
+    # read +1.3 % here, 0.997 at the modern profile's 1.5 dx).
     s = Solver(build_setup(load_scene(FULL_TANK, overrides)))
     rows, faces = [], []
     while s.t < 0.6:
