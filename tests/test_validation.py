@@ -104,13 +104,7 @@ def test_green_water_front_over_the_deck(report, profile):
     assert r["errors"]["front_speed_vs_2sqrt_gH0"] < 0.5
 
 
-@pytest.mark.parametrize("profile", [
-    "seed",
-    pytest.param("modern", marks=pytest.mark.xfail(strict=True, reason=(
-        "known today: under the modern profile the wrench's peak reads 48 N against 33.1 N at dx = 3 cm (+46 %; "
-        "+39 % at h = sqrt(2) dx before the profile took 1.5 dx): the momentum exchange carries the impact's "
-        "acoustic transient; at the seed's 2.25 cm it is within 9.6 % and the plateau within 7.3 % "
-        "(docs/validation.md)")))])
+@BOTH
 def test_yeh_petroff_force(report, profile):
     # The wrench topic's force (under DBC the momentum the water exchanges with the column's particles)
     # against the digitized force, which scatters by +-2 N about its 18 N plateau (11 %); the SPH force

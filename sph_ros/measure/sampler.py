@@ -2,9 +2,12 @@
 structures with their distribution over height, and the fluid force on each piston. Vectors are
 reported in 3D (a 2D scene's x-z plane is the y = 0 plane of REP 103).
 
-A record (`Measurements.sample`) holds, per structure, `structures[name] = (force, moment)` and
-`structure_profiles[name] = (z, f)`: the centres z of the height bins and the force per unit height
-f (one row per bin, columns x, y, z), whose sum times the bin height is the force."""
+A record (`Measurements.sample`) holds, per structure, `structures[name] = (force, moment)` (under DBC the
+momentum the water exchanges with the body's particles, under mDBC the corrected boundary pressures:
+`Measurements.loads`), `structures_fluid_side[name]` (the second estimate, the one-sided fluid average
+of the pressure at its faces) and `structure_profiles[name] = (z, f)`: the centres z of the height bins
+and the force per unit height f (one row per bin, columns x, y, z), whose sum times the bin height is
+the force."""
 import numpy as np
 
 from ..core.particles import PISTON, STRUCTURE
@@ -210,8 +213,8 @@ class Measurements:
         force and the wrench topics carry: under mDBC the corrected boundary values at the face points
         (_particle_loads), under DBC the momentum the water exchanges with the body's particles
         (_pair_particle_loads: the one-sided fluid average misses the share the boundary particles' own
-        pressure carries, 82 % of the Yeh & Petroff plateau under the modern profile). press, face as for
-        _particle_loads."""
+        pressure carries, and read the Yeh & Petroff plateau 82 % low under the modern profile at 2.25 cm).
+        press, face as for _particle_loads."""
         if self.solver.ghost is not None:
             return self._particle_loads(kind, body, press=press, face=face)
         return self._pair_particle_loads(kind, body, press)

@@ -3,9 +3,9 @@
 - `seed`: the paper's scheme (SPHysics; Gomez-Gesteira, Dalrymple, Crespo et al.): cubic spline with
   h = 1.3 dx, no density diffusion, XSPH with eps = 0.5, Monaghan's predictor-corrector.
 - `modern`: Wendland C2 with h = 1.5 dx (at 1.3 dx this kernel let still water reach 5 % of sqrt(g H) in
-  10 s; at DualSPHysics' 2D default sqrt(2) dx its lattice gradient moment, 0.991, left the water at rest
+  10 s; at DualSPHysics' 2D default sqrt(2) dx its lattice gradient moment, 0.992, left the water at rest
   1.3 % over-pressured and the piston's waves 12-14 % below Biesel at every dx from 3 to 0.75 cm; at
-  1.5 dx, moment 0.997, 0.8 % and 6-7.5 %, for 3.7 % more run time: docs/validation.md), delta-SPH
+  1.5 dx, moment 0.997, 0.8 % and 6-7.5 %, for 3.5-3.9 % more run time: docs/validation.md), delta-SPH
   after Fourtakas et al. (2019) with delta = 0.1, no XSPH (as DualSPHysics), and the symplectic
   (position Verlet) integrator: one rate evaluation per step like Verlet, but second order in dt where
   Verlet's periodic first-order step makes it first order (tests/test_integrators.py; the measurements in docs/validation.md).
