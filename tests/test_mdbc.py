@@ -116,7 +116,7 @@ def test_boundary_pressure_of_a_tank_at_rest_is_hydrostatic(overrides):
     # rho0 g (H - z), averaged over 0.2-0.6 s, at every wetted-row bottom particle away from the corners
     # and at their face points, within 1 % (the figure). What a weakly compressible column settles
     # to lies above it by about g H / (2 c0^2) at the bed (0.5 % at c0 = 10 sqrt(g H)), and by 1 - M more
-    # where the kernel's lattice gradient moment M falls short of 1 (Wendland C2: 0.991 at sqrt(2) dx, which
+    # where the kernel's lattice gradient moment M falls short of 1 (Wendland C2: 0.992 at sqrt(2) dx, which
     # read +1.3 % here, 0.997 at the modern profile's 1.5 dx).
     s = Solver(build_setup(load_scene(FULL_TANK, overrides)))
     rows, faces = [], []

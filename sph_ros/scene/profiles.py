@@ -8,7 +8,8 @@
   1.5 dx, moment 0.997, 0.8 % and 6-7.5 %, for 3.5-3.9 % more run time: docs/validation.md), delta-SPH
   after Fourtakas et al. (2019) with delta = 0.1, no XSPH (as DualSPHysics), and the symplectic
   (position Verlet) integrator: one rate evaluation per step like Verlet, but second order in dt where
-  Verlet's periodic first-order step makes it first order (tests/test_integrators.py; the measurements in docs/validation.md).
+  Verlet's periodic first-order step makes it first order (tests/test_integrators.py; the measurements
+  in docs/validation.md).
   Its variable step takes CFL 0.3 where the seed's takes 0.2: the quick validation's errors are the
   same at 0.2, 0.3 and 0.4 (docs/validation.md), and 0.3 is the largest at which the stability
   suite's modern rows run as at 0.2 (at 0.4 mDBC's impact onto a wall is caught). With
