@@ -6,8 +6,8 @@
   10 s; at DualSPHysics' 2D default sqrt(2) dx its lattice gradient moment, 0.992, left the water at rest
   1.3 % over-pressured and the piston's waves 12-14 % below Biesel at every dx from 3 to 0.75 cm; at
   1.5 dx, moment 0.997, 0.8 % and 6-7.5 %, for 3.5-3.9 % more run time: docs/validation.md; but at 1 cm
-  its square start lattice rearranges, still water 1.14 % of sqrt(g H) against 0.37 %: docs/stability.md), delta-SPH
-  after Fourtakas et al. (2019) with delta = 0.1, no XSPH (as DualSPHysics), and the symplectic
+  its square start lattice rearranges, still water 1.14 % of sqrt(g H) against 0.37 %: docs/stability.md),
+  delta-SPH after Fourtakas et al. (2019) with delta = 0.1, no XSPH (as DualSPHysics), and the symplectic
   (position Verlet) integrator: one rate evaluation per step like Verlet, but second order in dt where
   Verlet's periodic first-order step makes it first order (tests/test_integrators.py; the measurements
   in docs/validation.md).
