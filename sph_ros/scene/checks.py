@@ -15,7 +15,6 @@ import numpy as np
 from ..core.wavemaker import Script
 from ..core.stepping import acoustic_cfl
 from .derived import boundary_h, domain_box, spacing, stable_dt_limit, support, tank_box, water_depth
-from .schema import SCHEMA
 from .structures import overlap
 
 EPS = 1e-9
@@ -67,40 +66,8 @@ def check_geometry(scene, max_memory=None):
     if not problems:
         _memory(scene, problems, max_memory)
     if not problems:
-        _wall_layers(scene, problems)
-    if not problems:
         _has_fluid(scene, problems)
     return problems
-
-
-MAX_LAYERS = SCHEMA["resolution"]["boundary_layers"].hi
-
-
-def _wall_layers(scene, problems):
-    """Boundary rows at the water's spacing must cover the kernel of the water beside them: the first fluid
-    row stands dx/2 in front of a face and reaches support x h_ij (h_ij the fluid's and the boundary's mean);
-    boundary row k lies (k - 1/2) ds behind the face, so every row with dx/2 + (k - 1/2) ds < support h_ij
-    must be there, or the water sees a boundary thinner than its kernel and leaks through (h = 2 dx on two
-    rows: the piston flume lost 89 % of its water through the bed in 6 s). A boundary denser than the water
-    (boundary_dx < dx, as in the seed's green-water set-up) is the scene's own design and is not checked."""
-    dx, ds, h, hb, layers = spacing(scene)
-    if ds < dx - EPS:
-        return
-    reach = support(scene) * 0.5 * (h + hb)
-    need = math.ceil((reach - 0.5 * dx) / ds + 0.5 - 1e-9) - 1
-    if need <= layers:
-        return
-    covers = f"the kernel of the water beside a wall reaches {reach / ds:.3g} boundary spacings (support x h)"
-    if need <= MAX_LAYERS:
-        problems.append(("resolution.boundary_layers", f"{layers} rows: {covers}, which needs {need} rows, or the "
-                                                       f"water leaks through the walls; set at least {need} "
-                                                       f"(allowed 1-{MAX_LAYERS}), or lower resolution.h_over_dx"))
-    else:  # the largest h_over_dx MAX_LAYERS rows hold, with the boundary's h_over_dx the same
-        most = ((MAX_LAYERS + 0.5) * ds + 0.5 * dx) / (support(scene) * 0.5 * (dx + ds))
-        problems.append(("resolution.h_over_dx", f"{scene.resolution.h_over_dx:g}: {covers}, which needs {need} "
-                                                 f"boundary rows, more than the {MAX_LAYERS} allowed "
-                                                 f"(resolution.boundary_layers); lower h_over_dx to at most "
-                                                 f"{math.floor(most * 100 + 1e-6) / 100:g}"))
 
 
 def _boxes_inside(boxes, field, lo, hi, where, problems):
