@@ -152,16 +152,18 @@ def test_yeh_petroff_force_profile_at_the_peak(report, profile):
 
 
 def test_wall_pressure_plateau_and_noise(report):
-    # Quasi-static water against a wall is hydrostatic under its local level (the reference); a weakly
-    # compressible run adds acoustic noise at c0 / h. At L/20 (20 particles over the 0.29 m column; the
-    # probe near the bed under ~0.2 m of water) we allow 30 % on the plateau and a standard deviation
-    # of half the mean for the modern scheme. The seed's scheme (no density diffusion) is known to be
-    # dominated by that noise (sd / mean 1.2-2.5 in the issue's runs): it is reported, not bounded.
+    # Buchner's experiment (sph_ros/validation/data/buchner_2002_wall_pressure.csv): once the run-up has fallen
+    # back, sensor P1 (0.16 m up the far wall) reads 0.54 rho0 g H. At the quick report's finest H/40 the surge
+    # reaches the wall 0.03-0.09 m deep by Ritter's solution over T = t sqrt(g/H) = 2.5-4, i.e. 2-6 particles:
+    # the water it brings is known to about one particle in four, so the plateau is held to 30 %. The acoustic
+    # noise of the modern scheme must not dominate the signal (sd / mean <= 0.3, issue 14's bound). The
+    # seed's scheme (no density diffusion) is known to be dominated by that noise (sd / mean 1.7-2.5
+    # here): it is reported, not bounded.
     _, doc = report
     r = finest(doc, "wall_pressure_2d", "modern")
-    assert r["errors"]["plateau_bed"] < 0.3
-    assert r["errors"]["noise_bed"] < 0.5
-    assert r["values"]["hydrostatic_bed_Pa"] > 1000.0  # the window is the wet, quasi-static phase
+    assert r["values"]["plateau_P1_experiment"] == pytest.approx(0.54, abs=0.01)  # the window is the plateau
+    assert r["errors"]["plateau_P1"] < 0.3
+    assert r["errors"]["noise_P1"] < 0.3
 
 
 @BOTH

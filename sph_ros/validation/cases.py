@@ -284,32 +284,38 @@ def _sloshing(scene, records, tracks):
 
 
 # --- wall pressure after a dam break ------------------------------------------------------------
-WALL_WINDOW = (0.45, 0.8)  # s: the quasi-static phase, t sqrt(g/H0) = 2.6-4.6: after the impact and the
-# run-up, before the plunging wave comes back (the phase Lobovsky et al. 2014 call quasi-static)
+WALL_WINDOW = (3.3, 5.2)  # T = t sqrt(g/H): the quasi-static phase of Buchner's sensor P1, after the run-up has
+# fallen back and before the plunging wave returns (T = 5.3)
+WALL_H = 0.6  # m: the column's height in sph_ros/validation/scenes/wall_pressure_2d.yaml
+WALL_T_END = 5.4 / np.sqrt(9.81 / WALL_H)  # s: past the window's end
+WALL_IMPACT = 0.1  # the surge's arrival: P first reaches 0.1 rho g H (Buchner's at T = 2.49)
 
 
 def _wall_pressure(scene, records, tracks):
     rho0, g = scene["physics"]["rho0"], scene["physics"]["gravity"]
-    gauge = scene["measurements"]["gauges"][0]
-    t, eta = mt.series(records, "gauges", gauge["name"], 2)
-    level = eta + still_level(scene, gauge)
-    sel = (t >= WALL_WINDOW[0]) & (t <= WALL_WINDOW[1])
-    errors, values, lines = {}, {}, []
-    names = {"wall_02H": "02H", "wall_bed": "bed"}
-    for pp in scene["measurements"]["pressure_probes"]:
-        _, p = mt.series(records, "pressure_probes", pp["name"])
-        p_ref = rho0 * g * np.maximum(level - pp["point"][-1], 0.0)  # hydrostatics under the local level
-        mean, mean_ref = float(np.nanmean(p[sel])), float(np.nanmean(p_ref[sel]))
-        key = names.get(pp["name"], pp["name"])
-        errors[f"plateau_{key}"] = abs(mean / mean_ref - 1.0)
-        errors[f"noise_{key}"] = float(np.nanstd(p[sel]) / abs(mean))  # sd / mean over the plateau
-        values[f"plateau_{key}_Pa"], values[f"hydrostatic_{key}_Pa"] = mean, mean_ref
-        lines += [(f"p at z = {pp['point'][-1]:.3g} m", t.tolist(), p.tolist()),
-                  (f"rho0 g (eta_w - z), z = {pp['point'][-1]:.3g} m", t.tolist(), p_ref.tolist())]
-    order = ["plateau_02H", "noise_02H", "plateau_bed", "noise_bed"]
-    return {"errors": {k: errors[k] for k in order}, "values": values,
-            "curves": {"xlabel": "t [s]", "ylabel": "p [Pa]", "lines": lines,
-                       "refs": [("plateau window", list(WALL_WINDOW), [0.0, 0.0])]}}
+    H = scene["fluid"][0]["max"][1]
+    T_exp, P_exp = ref.buchner_wall_pressure()
+    probe, gauge = scene["measurements"]["pressure_probes"][0], scene["measurements"]["gauges"][0]
+    t, p = mt.series(records, "pressure_probes", probe["name"])
+    _, eta = mt.series(records, "gauges", gauge["name"], 2)
+    T, P = t * np.sqrt(g / H), p / (rho0 * g * H)
+    P_hydro = np.maximum(eta + still_level(scene, gauge) - probe["point"][-1], 0.0) / H  # rho0 g (eta_w - z)
+    sel = (T >= WALL_WINDOW[0]) & (T <= WALL_WINDOW[1])
+    sel_exp = (T_exp >= WALL_WINDOW[0]) & (T_exp <= WALL_WINDOW[1])
+    plateau, plateau_exp = float(np.nanmean(P[sel])), float(np.mean(P_exp[sel_exp]))
+    return {"errors": {"plateau_P1": abs(plateau / plateau_exp - 1.0),
+                       "noise_P1": float(np.nanstd(P[sel]) / abs(plateau)),  # sd / mean over the plateau
+                       "impact_time_P1": abs(mt.first_crossing(T, P, WALL_IMPACT)
+                                             - mt.first_crossing(T_exp, P_exp, WALL_IMPACT))},
+            "values": {"plateau_P1": plateau, "plateau_P1_experiment": plateau_exp,
+                       "noise_P1_experiment": float(np.std(P_exp[sel_exp]) / plateau_exp),
+                       "plateau_P1_hydrostatic_under_local_level": float(np.nanmean(P_hydro[sel])),
+                       "plateau_P1_Pa": plateau * rho0 * g * H},
+            "curves": {"xlabel": "T = t sqrt(g/H)", "ylabel": "p / (rho0 g H)",
+                       "lines": [("P1, 0.16 m up the wall", T.tolist(), P.tolist()),
+                                 ("rho0 g (eta_w - z) under the gauge's level", T.tolist(), P_hydro.tolist())],
+                       "refs": [("Buchner (2002), sensor P1", T_exp.tolist(), P_exp.tolist()),
+                                ("plateau window", list(WALL_WINDOW), [plateau_exp, plateau_exp])]}}
 
 
 # --- Yeh & Petroff ------------------------------------------------------------------------------
@@ -418,14 +424,16 @@ CASES = [
          labels={DAM_L / n: f"L/{n}" for n in (10, 15, 20, 30, 40)}),
     Case("wall_pressure_2d", "Dam break onto a wall: the quasi-static wall pressure and its noise",
          SCENES / "wall_pressure_2d.yaml",
-         "hydrostatics under the local water level at the wall, rho0 g (eta_w - z)",
-         {"plateau_02H": f"|mean p / mean rho0 g (eta_w - z) - 1| over {WALL_WINDOW[0]}-{WALL_WINDOW[1]} s, probe on "
-                         "the wall at z = 0.2 H0; eta_w from the gauge 1.4 cm from the wall",
-          "noise_02H": "standard deviation of p over its mean, same window and probe (the acoustic noise)",
-          "plateau_bed": "as plateau_02H, probe at z = 1.2 cm", "noise_bed": "as noise_02H, probe at z = 1.2 cm"},
-         quick=[DAM_L / 12, DAM_L / 16, DAM_L / 20], full=[DAM_L / 20, DAM_L / 30, DAM_L / 40],
-         t_end_quick=WALL_WINDOW[1], t_end_full=WALL_WINDOW[1], evaluate=_wall_pressure,
-         labels={DAM_L / n: f"L/{n}" for n in (12, 16, 20, 30, 40)}),
+         "Buchner (2002), sensor P1 on the far wall, 0.16 m up (digitized); hydrostatics under the level beside it",
+         {"plateau_P1": f"|mean P / mean P_exp - 1| over T = t sqrt(g/H) = {WALL_WINDOW[0]}-{WALL_WINDOW[1]}, "
+                        "P = p / (rho0 g H), probe on the wall 0.16 m above the bed",
+          "noise_P1": "standard deviation of P over its mean, same window (the acoustic noise; the digitized "
+                      "experiment's is 0.03)",
+          "impact_time_P1": f"|T_SPH - T_exp| where P first reaches {WALL_IMPACT} (the surge's arrival, "
+                            "in units of sqrt(H/g))"},
+         quick=[WALL_H / 20, WALL_H / 30, WALL_H / 40], full=[WALL_H / 40, WALL_H / 60, WALL_H / 80],
+         t_end_quick=WALL_T_END, t_end_full=WALL_T_END, evaluate=_wall_pressure,
+         labels={WALL_H / n: f"H/{n}" for n in (20, 30, 40, 60, 80)}),
     Case("sloshing_2d", "Sloshing tank: first-mode period, dissipation, energy and mass balance",
          SCENES / "sloshing_2d.yaml", "linear sloshing, omega^2 = g k tanh(k h), k = pi / L (1.18 s)",
          {"period_vs_linear": "|T / T_linear - 1|, T from the least-squares sinusoid of the gauges at L/6 and 5L/6",

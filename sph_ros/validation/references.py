@@ -10,7 +10,7 @@ import numpy as np
 
 # Every experimental series the validation and the tests read; each ships in sph_ros/validation/data.
 FILES = ("koshizuka_oka_1996_front.csv", "martin_moyce_1952_front.csv",
-         "yeh_petroff_force.csv", "yeh_petroff_velocity.csv")
+         "yeh_petroff_force.csv", "yeh_petroff_velocity.csv", "buchner_2002_wall_pressure.csv")
 
 
 def reference_dir():
@@ -58,6 +58,13 @@ def yeh_petroff():
     f = read_csv("yeh_petroff_force.csv")
     u = read_csv("yeh_petroff_velocity.csv")
     return (f["t_s"], f["Fx_N"]), (u["t_s"], u["u_m_per_s"])
+
+
+def buchner_wall_pressure():
+    """(T, P): pressure at sensor P1 on the far wall of Buchner's dam break, P = p / (rho g H) against
+    T = t sqrt(g / H), H = 0.6 m the column's height, time from the gate opening."""
+    d = read_csv("buchner_2002_wall_pressure.csv")
+    return d["T"], d["P"]
 
 
 def hydrostatic_pressure(rho0, g, depth):
