@@ -186,3 +186,18 @@ def test_sloshing_period_energy_and_volume(report, profile):
 def test_an_unknown_case_is_refused(tmp_path, capsys):
     assert cli_main(["validate", "--quick", "--cases", "no_such_case", "--out", str(tmp_path)]) == 2
     assert "no_such_case" in capsys.readouterr().err
+
+
+def test_repeated_flags_add_up():
+    # `--set a=1 --set b=2` must keep both overrides (as `sph-ros run --set` does); the last one alone
+    # silently ran every mDBC comparison of one session under dynamic boundaries
+    import argparse
+
+    from sph_ros.validation.command import add_arguments
+    p = argparse.ArgumentParser()
+    add_arguments(p)
+    a = p.parse_args(["--set", "physics.alpha=0.02", "--set", "boundary.method=mdbc", "time.cfl=0.2",
+                      "--profiles", "seed", "--profiles", "modern", "--cases", "hydrostatic_2d"])
+    assert a.overrides == ["physics.alpha=0.02", "boundary.method=mdbc", "time.cfl=0.2"]
+    assert a.profiles == ["seed", "modern"] and a.cases == ["hydrostatic_2d"]
+    assert p.parse_args([]).profiles is None  # None: every profile

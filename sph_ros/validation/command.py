@@ -17,11 +17,12 @@ def add_arguments(p):
     p.add_argument("--quick", action="store_true",
                    help="coarse resolutions only (about 5 minutes on 2 cores; what CI checks)")
     p.add_argument("--out", default=None, help="output folder (default: runs/validation or runs/validation_quick)")
-    p.add_argument("--cases", nargs="+", default=None, metavar="CASE",
+    # repeated flags add up (`--set a=1 --set b=2` is `--set a=1 b=2`), as `sph-ros run --set` does
+    p.add_argument("--cases", nargs="+", action="extend", default=None, metavar="CASE",
                    help=f"only these cases (default: all of {', '.join(c.name for c in CASES)})")
-    p.add_argument("--profiles", nargs="+", default=list(PROFILE_NAMES), choices=PROFILE_NAMES,
+    p.add_argument("--profiles", nargs="+", action="extend", default=None, choices=PROFILE_NAMES,
                    help="scheme profiles to run every case under (default: all)")
-    p.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", dest="overrides",
+    p.add_argument("--set", nargs="+", action="extend", default=[], metavar="KEY=VALUE", dest="overrides",
                    help="scene overrides for every run, e.g. boundary.method=mdbc")
 
 
@@ -61,7 +62,8 @@ def validate(out, quick, names=None, log=print, profiles=PROFILE_NAMES, override
 def main(args):
     out = args.out or ("runs/validation_quick" if args.quick else "runs/validation")
     try:
-        res = validate(out, args.quick, args.cases, profiles=args.profiles, overrides=args.overrides)
+        res = validate(out, args.quick, args.cases, profiles=args.profiles or PROFILE_NAMES,
+                       overrides=args.overrides)
     except ValueError as e:
         print(f"sph-ros validate: {e}", file=sys.stderr)
         return 2
