@@ -295,11 +295,9 @@ def _wall_pressure(scene, records, tracks):
     rho0, g = scene["physics"]["rho0"], scene["physics"]["gravity"]
     H = scene["fluid"][0]["max"][1]
     T_exp, P_exp = ref.buchner_wall_pressure()
-    probe, gauge = scene["measurements"]["pressure_probes"][0], scene["measurements"]["gauges"][0]
+    probe = scene["measurements"]["pressure_probes"][0]
     t, p = mt.series(records, "pressure_probes", probe["name"])
-    _, eta = mt.series(records, "gauges", gauge["name"], 2)
     T, P = t * np.sqrt(g / H), p / (rho0 * g * H)
-    P_hydro = np.maximum(eta + still_level(scene, gauge) - probe["point"][-1], 0.0) / H  # rho0 g (eta_w - z)
     sel = (T >= WALL_WINDOW[0]) & (T <= WALL_WINDOW[1])
     sel_exp = (T_exp >= WALL_WINDOW[0]) & (T_exp <= WALL_WINDOW[1])
     plateau, plateau_exp = float(np.nanmean(P[sel])), float(np.mean(P_exp[sel_exp]))
@@ -309,11 +307,9 @@ def _wall_pressure(scene, records, tracks):
                                              - mt.first_crossing(T_exp, P_exp, WALL_IMPACT))},
             "values": {"plateau_P1": plateau, "plateau_P1_experiment": plateau_exp,
                        "noise_P1_experiment": float(np.std(P_exp[sel_exp]) / plateau_exp),
-                       "plateau_P1_hydrostatic_under_local_level": float(np.nanmean(P_hydro[sel])),
                        "plateau_P1_Pa": plateau * rho0 * g * H},
             "curves": {"xlabel": "T = t sqrt(g/H)", "ylabel": "p / (rho0 g H)",
-                       "lines": [("P1, 0.16 m up the wall", T.tolist(), P.tolist()),
-                                 ("rho0 g (eta_w - z) under the gauge's level", T.tolist(), P_hydro.tolist())],
+                       "lines": [("P1, 0.16 m up the wall", T.tolist(), P.tolist())],
                        "refs": [("Buchner (2002), sensor P1", T_exp.tolist(), P_exp.tolist()),
                                 ("plateau window", list(WALL_WINDOW), [plateau_exp, plateau_exp])]}}
 
@@ -424,7 +420,7 @@ CASES = [
          labels={DAM_L / n: f"L/{n}" for n in (10, 15, 20, 30, 40)}),
     Case("wall_pressure_2d", "Dam break onto a wall: the quasi-static wall pressure and its noise",
          SCENES / "wall_pressure_2d.yaml",
-         "Buchner (2002), sensor P1 on the far wall, 0.16 m up (digitized); hydrostatics under the level beside it",
+         "Buchner (2002), sensor P1 on the far wall, 0.16 m above the bed (digitized)",
          {"plateau_P1": f"|mean P / mean P_exp - 1| over T = t sqrt(g/H) = {WALL_WINDOW[0]}-{WALL_WINDOW[1]}, "
                         "P = p / (rho0 g H), probe on the wall 0.16 m above the bed",
           "noise_P1": "standard deviation of P over its mean, same window (the acoustic noise; the digitized "

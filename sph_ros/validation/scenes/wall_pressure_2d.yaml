@@ -7,8 +7,7 @@ description: >
   t sqrt(g/H) = 3.3 until the plunging wave returns (5.3) the water against the wall is quasi-static:
   sensor P1, 0.16 m above the bed on the wall, reads 0.54 rho g H there
   (sph_ros/validation/data/buchner_2002_wall_pressure.csv), and a weakly compressible run adds its
-  acoustic noise on top. A gauge beside the wall reads the local level, so the plateau can also be
-  set against hydrostatics under it.
+  acoustic noise on top.
 dimensions: 2
 resolution:
   dx: 0.015             # H / 40
@@ -26,8 +25,6 @@ fluid:
   - min: [0.0, 0.0]
     max: [1.2, 0.6]
 measurements:
-  gauges:
-    - {name: wall, x: 3.2}
   pressure_probes:
     - {name: P1, point: [3.218, 0.16]}
 output:
