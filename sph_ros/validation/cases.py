@@ -14,6 +14,7 @@ import numpy as np
 
 from ..measure import still_level
 from ..paths import config_dir
+from ..scene.derived import sound_speed
 from . import metrics as mt
 from . import references as ref
 
@@ -50,24 +51,34 @@ def _hydrostatic(scene, records, tracks):
     t, fx = mt.series(records, "structures", "wall", 0, 0)
     _, fz = mt.series(records, "structures", "box", 0, 2)
     box = scene["structures"][1]
+    width = box["max"][0] - box["min"][0]
     f_wall = 0.5 * rho0 * g * H * H
-    f_box = -rho0 * g * (H - box["max"][1]) * (box["max"][0] - box["min"][0])
-    p_err = []
+    f_box = -rho0 * g * (H - box["max"][1]) * width
+    # the weakly compressible model's own answer, which the errors against it take out of the figures
+    tait = ref.TaitColumn(rho0, g, H, sound_speed(scene), scene["physics"]["gamma"], scene["physics"]["mass"])
+    f_wall_tait, f_box_tait = tait.wall_force(), -float(tait.pressure(box["max"][1])) * width
+    p_err, p_err_tait = [], []
     for pp in scene["measurements"]["pressure_probes"]:
         _, p = mt.series(records, "pressure_probes", pp["name"])
-        exact = ref.hydrostatic_pressure(rho0, g, H - pp["point"][1])
-        p_err.append(mt.window_mean(t, p, t0, t_end) / exact - 1.0)
+        mean = mt.window_mean(t, p, t0, t_end)
+        p_err.append(mean / ref.hydrostatic_pressure(rho0, g, H - pp["point"][1]) - 1.0)
+        p_err_tait.append(mean / float(tait.pressure(pp["point"][1])) - 1.0)
     eta = [mt.window_mean(t, mt.series(records, "gauges", gg["name"], 2)[1], t0, t_end)
            for gg in scene["measurements"]["gauges"]]
     fx_mean, fz_mean = mt.window_mean(t, fx, t0, t_end), mt.window_mean(t, fz, t0, t_end)
     return {"errors": {"wall_force": abs(fx_mean / f_wall - 1.0), "box_force": abs(fz_mean / f_box - 1.0),
-                       "pressure_rms": mt.rms(p_err), "surface_m": float(np.max(np.abs(eta)))},
+                       "pressure_rms": mt.rms(p_err), "surface_m": float(np.max(np.abs(eta))),
+                       "wall_force_vs_tait": abs(fx_mean / f_wall_tait - 1.0),
+                       "box_force_vs_tait": abs(fz_mean / f_box_tait - 1.0),
+                       "pressure_rms_vs_tait": mt.rms(p_err_tait)},
             "values": {"wall_force_N_per_m": fx_mean, "wall_force_exact": f_wall, "box_force_N_per_m": fz_mean,
-                       "box_force_exact": f_box, "pressure_rel_errors": p_err, "gauge_eta_m": eta},
+                       "box_force_exact": f_box, "wall_force_tait": f_wall_tait, "box_force_tait": f_box_tait,
+                       "pressure_rel_errors": p_err, "gauge_eta_m": eta},
             "curves": {"xlabel": "t [s]", "ylabel": "F / F_exact",
                        "lines": [("wall F_x", t.tolist(), (fx / f_wall).tolist()),
                                  ("box F_z", t.tolist(), (fz / f_box).tolist())],
-                       "refs": [("exact", [0, t_end], [1, 1])]}}
+                       "refs": [("exact", [0, t_end], [1, 1]),
+                                ("wall, Tait column", [0, t_end], [f_wall_tait / f_wall] * 2)]}}
 
 
 # --- dam break ----------------------------------------------------------------------------------
@@ -402,7 +413,11 @@ CASES = [
          {"wall_force": "|mean F_x / (rho0 g H^2/2) - 1| over the second half of the run",
           "box_force": "|mean F_z / (-rho0 g (H - 0.1) 0.2) - 1| over the second half",
           "pressure_rms": "RMS over the 3 probes of mean P / rho0 g (H - z) - 1, second half",
-          "surface_m": "largest |mean eta| of the 2 gauges, second half [m]"},
+          "surface_m": "largest |mean eta| of the 2 gauges, second half [m]",
+          "wall_force_vs_tait": "as wall_force, against the exact equilibrium of the Tait column of the run's c0 "
+                                "and masses (references.TaitColumn): the discretisation's share of the error",
+          "box_force_vs_tait": "as box_force, against the Tait column",
+          "pressure_rms_vs_tait": "as pressure_rms, against the Tait column"},
          quick=[0.05, 0.025, 0.0125], full=[0.05, 0.025, 0.0125], t_end_quick=0.5, t_end_full=1.0,
          evaluate=_hydrostatic),
     Case("dam_break_2d", "2D dam break on a dry bed, column L x 2L, L = 0.146 m, tank 2.2 m",

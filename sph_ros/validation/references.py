@@ -72,6 +72,43 @@ def hydrostatic_pressure(rho0, g, depth):
     return rho0 * g * np.asarray(depth)
 
 
+class TaitColumn:
+    """A column of water at rest under the Tait equation (seed eq. 14), P = B [(rho/rho0)^gamma - 1], in
+    exact equilibrium, dP/dz = -rho g: what a weakly compressible solver at speed of sound c0 converges to
+    as dx -> 0. It holds the mass a start at depth H puts in it: rho0 H (`uniform` masses) or the integral of
+    the hydrostatic start density of eq. 17 (`hydrostatic`, which weighs 1 + g H / (2 c0^2) times more).
+    With m the mass above a point per unit area, P = g m; its depth below the surface is
+    d(u) = B / (g rho0) (u^a - 1) / a with u = 1 + P / B, a = 1 - 1/gamma, by integrating dz = dm / rho."""
+
+    def __init__(self, rho0, g, H, c0, gamma, masses):
+        self.rho0, self.g, self.gamma = rho0, g, gamma
+        self.B = c0 * c0 * rho0 / gamma  # eq. 14
+        if masses == "hydrostatic":  # the integral over depth of rho0 (1 + rho0 g s / B)^(1/gamma) (eq. 17)
+            e = 1.0 + 1.0 / gamma
+            self.M = self.B / g * ((1.0 + rho0 * g * H / self.B) ** e - 1.0) / e
+        else:
+            self.M = rho0 * H
+        self.height = self._depth(1.0 + g * self.M / self.B)
+
+    def _depth(self, u):
+        a = 1.0 - 1.0 / self.gamma
+        return self.B / (self.g * self.rho0) * (u ** a - 1.0) / a
+
+    def pressure(self, z):
+        """P at height z above the bed (0 above the surface)."""
+        a = 1.0 - 1.0 / self.gamma
+        d = np.maximum(self.height - np.asarray(z, float), 0.0)
+        u = (1.0 + d * self.g * self.rho0 * a / self.B) ** (1.0 / a)
+        return self.B * (u - 1.0)
+
+    def wall_force(self):
+        """The integral of P over the column's height, per unit width: with u = 1 + g m / B,
+        B^2 / (g rho0) [u^(2-1/gamma) / (2-1/gamma) - u^(1-1/gamma) / (1-1/gamma)] from 1 to 1 + g M / B."""
+        b, c = 2.0 - 1.0 / self.gamma, 1.0 - 1.0 / self.gamma
+        f = lambda u: u ** b / b - u ** c / c  # noqa: E731
+        return self.B ** 2 / (self.g * self.rho0) * (f(1.0 + self.g * self.M / self.B) - f(1.0))
+
+
 def ritter_front_speed(g, h0):
     """Front speed of the dry-bed dam break, 2 sqrt(g H0) (Ritter 1892)."""
     return 2.0 * math.sqrt(g * h0)
