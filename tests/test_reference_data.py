@@ -6,6 +6,7 @@ import subprocess
 import sys
 import zipfile
 
+import numpy as np
 import pytest
 
 from sph_ros.validation import references
@@ -57,3 +58,23 @@ def test_installed_wheel_finds_every_reference_file(tmp_path):
     out = subprocess.run([sys.executable, "-I", "-c", probe], check=True, cwd=tmp_path, env=env,
                          capture_output=True, text=True)
     assert out.stdout.strip() == str(len(references.FILES))
+
+
+@pytest.mark.parametrize("masses", ["uniform", "hydrostatic"])
+def test_the_tait_column_is_in_equilibrium_and_holds_its_mass(masses):
+    # The weakly compressible reference of the hydrostatic case: dP/dz = -rho(P) g with rho from the Tait
+    # equation, the mass of the column its start's, and at an incompressible speed of sound rho0 g (H - z).
+    rho0, g, H, gamma = 1000.0, 9.81, 0.5, 7.0
+    col = references.TaitColumn(rho0, g, H, 10 * np.sqrt(g * H), gamma, masses)
+    z = np.linspace(0.0, col.height, 20001)
+    p = col.pressure(z)
+    rho = rho0 * (1.0 + p / col.B) ** (1.0 / gamma)  # eq. 14 inverted
+    assert np.trapezoid(rho, z) == pytest.approx(col.M, rel=1e-8)
+    assert np.gradient(p, z)[1:-1] == pytest.approx(-rho[1:-1] * g, rel=1e-6)
+    assert np.trapezoid(p, z) == pytest.approx(col.wall_force(), rel=1e-8)
+    assert p[0] == pytest.approx(g * col.M, rel=1e-12)  # the bed carries the column's weight
+    if masses == "uniform":
+        assert col.M == rho0 * H
+    stiff = references.TaitColumn(rho0, g, H, 1e4, gamma, masses)  # Mach ~ 2e-4: incompressible
+    assert stiff.wall_force() == pytest.approx(0.5 * rho0 * g * H * H, rel=1e-6)
+    assert stiff.pressure(0.1) == pytest.approx(rho0 * g * (H - 0.1), rel=1e-6)

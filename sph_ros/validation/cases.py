@@ -319,7 +319,7 @@ def _wall_pressure(scene, records, tracks):
             "values": {"plateau_P1": plateau, "plateau_P1_experiment": plateau_exp,
                        "noise_P1_experiment": float(np.std(P_exp[sel_exp]) / plateau_exp),
                        "plateau_P1_Pa": plateau * rho0 * g * H},
-            "curves": {"xlabel": "T = t sqrt(g/H)", "ylabel": "p / (rho0 g H)",
+            "curves": {"xlabel": "T = t sqrt(g/H)", "ylabel": "p / (rho0 g H)", "ylim": (-0.5, 1.5),
                        "lines": [("P1, 0.16 m up the wall", T.tolist(), P.tolist())],
                        "refs": [("Buchner (2002), sensor P1", T_exp.tolist(), P_exp.tolist()),
                                 ("plateau window", list(WALL_WINDOW), [plateau_exp, plateau_exp])]}}

@@ -78,35 +78,37 @@ class TaitColumn:
     as dx -> 0. It holds the mass a start at depth H puts in it: rho0 H (`uniform` masses) or the integral of
     the hydrostatic start density of eq. 17 (`hydrostatic`, which weighs 1 + g H / (2 c0^2) times more).
     With m the mass above a point per unit area, P = g m; its depth below the surface is
-    d(u) = B / (g rho0) (u^a - 1) / a with u = 1 + P / B, a = 1 - 1/gamma, by integrating dz = dm / rho."""
+    d(x) = B / (g rho0) ((1 + x)^a - 1) / a with x = P / B, a = 1 - 1/gamma, by integrating dz = dm / rho.
+    Powers of 1 + x are taken as expm1(e log1p(x)), so that a nearly incompressible column keeps its digits."""
 
     def __init__(self, rho0, g, H, c0, gamma, masses):
         self.rho0, self.g, self.gamma = rho0, g, gamma
         self.B = c0 * c0 * rho0 / gamma  # eq. 14
         if masses == "hydrostatic":  # the integral over depth of rho0 (1 + rho0 g s / B)^(1/gamma) (eq. 17)
             e = 1.0 + 1.0 / gamma
-            self.M = self.B / g * ((1.0 + rho0 * g * H / self.B) ** e - 1.0) / e
+            self.M = self.B / g * _pow1m(rho0 * g * H / self.B, e) / e
         else:
             self.M = rho0 * H
-        self.height = self._depth(1.0 + g * self.M / self.B)
-
-    def _depth(self, u):
-        a = 1.0 - 1.0 / self.gamma
-        return self.B / (self.g * self.rho0) * (u ** a - 1.0) / a
+        a = 1.0 - 1.0 / gamma
+        self.height = self.B / (g * rho0) * _pow1m(g * self.M / self.B, a) / a
 
     def pressure(self, z):
         """P at height z above the bed (0 above the surface)."""
         a = 1.0 - 1.0 / self.gamma
         d = np.maximum(self.height - np.asarray(z, float), 0.0)
-        u = (1.0 + d * self.g * self.rho0 * a / self.B) ** (1.0 / a)
-        return self.B * (u - 1.0)
+        return self.B * _pow1m(d * self.g * self.rho0 * a / self.B, 1.0 / a)
 
     def wall_force(self):
-        """The integral of P over the column's height, per unit width: with u = 1 + g m / B,
-        B^2 / (g rho0) [u^(2-1/gamma) / (2-1/gamma) - u^(1-1/gamma) / (1-1/gamma)] from 1 to 1 + g M / B."""
-        b, c = 2.0 - 1.0 / self.gamma, 1.0 - 1.0 / self.gamma
-        f = lambda u: u ** b / b - u ** c / c  # noqa: E731
-        return self.B ** 2 / (self.g * self.rho0) * (f(1.0 + self.g * self.M / self.B) - f(1.0))
+        """The integral of P over the column's height, per unit width: with x = g m / B,
+        B^2 / (g rho0) [(1 + x)^b / b - (1 + x)^a / a] from 0 to g M / B, b = 2 - 1/gamma, a = 1 - 1/gamma."""
+        b, a = 2.0 - 1.0 / self.gamma, 1.0 - 1.0 / self.gamma
+        x = self.g * self.M / self.B
+        return self.B ** 2 / (self.g * self.rho0) * (_pow1m(x, b) / b - _pow1m(x, a) / a)
+
+
+def _pow1m(x, e):
+    """(1 + x)^e - 1 without cancellation for small x."""
+    return np.expm1(e * np.log1p(x))
 
 
 def ritter_front_speed(g, h0):

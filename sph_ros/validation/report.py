@@ -184,6 +184,8 @@ def _curves(plt, out_dir, name, by_profile, label_run):
         ax.plot(x, y, "k.--" if len(x) > 2 else "k--", lw=0.8, ms=3, label=label or None)
     ax.set_xlabel(cur["xlabel"])
     ax.set_ylabel(cur["ylabel"])
+    if cur.get("ylim"):  # a case may clip the axis to its reference's range (an outlier off the scale)
+        ax.set_ylim(*cur["ylim"])
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     return _save(plt, fig, out_dir, name)
