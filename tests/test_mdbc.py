@@ -3,9 +3,11 @@ over every fluid particle, and the boundary pressures of a tank at rest against 
 
 The reference is written from the paper's equations with numpy (no cell grid, no blocks): the first-
 order corrected system at the ghost node x_g = x_b + 2 d_b n_b, solved with numpy's solver, the value
-extrapolated back to the particle and to its face, floored at rho0, or the Shepard value where the
-system's determinant is under the gate DET_LIMIT; a ghost node whose Shepard sum is under the dry share
-keeps the particle's dynamic density, floored at rho0. Agreement to round-off (1e-9 relative).
+extrapolated back to the particle and to its face, floored at rho0, or where the system's determinant is
+under the gate DET_LIMIT the Shepard value, which stands at the water's centroid about the ghost, carried
+to the ghost and back by the hydrostatic gradient -rho0 g / c0^2 along z; a ghost node whose Shepard sum
+is under the dry share keeps the particle's dynamic density, floored at rho0. Agreement to round-off
+(1e-9 relative).
 """
 from pathlib import Path
 
@@ -58,7 +60,11 @@ def _reference(s):
             sol = np.linalg.solve(a, rhs)
             rg, g = sol[0], sol[1:]
         else:
-            rg, g = rhs[0] / a[0, 0], np.zeros(dim)
+            hydro = s.prm.rho0 * s.prm.g / s.prm.c0 ** 2
+            centroid = a[0, 1:] / a[0, 0]  # sum V W e / sum V W
+            g = np.zeros(dim)
+            g[-1] = -hydro
+            rg = rhs[0] / a[0, 0] - centroid @ g
         back = -2.0 * p.depth[b] * p.normal[b] @ g
         rho[k] = max(rg + back, s.setup.rho0)
         face[k] = max(rg + 0.5 * back, s.setup.rho0)

@@ -116,13 +116,14 @@ def _compile(kernel, dim):
 
     @njit(parallel=True, fastmath=True, cache=True)
     def ghost_values(n_fluid, bounds, cells, pos, vel, rho, mass, h, normal, depth, kind, body, speed, start, offsets,
-                     rho0, velocity_mode, dry_share, face_rho):
+                     rho0, hydro, velocity_mode, dry_share, face_rho):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
         and the particle keeps its dynamic-boundary density (continuity, as DBC), so the corners and the
         covered faces where no water reaches the ghost still push back. The wall velocity is the
-        piston's speed along x for piston particles, else zero."""
+        piston's speed along x for piston particles, else zero. hydro: rho0 g / c0^2, the hydrostatic density
+        gradient (along -z) a Shepard value is carried by."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
         ih = 1.0 / h[0]  # every fluid particle's smoothing length
@@ -237,6 +238,14 @@ def _compile(kernel, dim):
                     back = -twice * (n0 * rhs[1] + n1 * rhs[2])
                     if three:
                         back -= twice * n2 * rhs[3]
+                else:
+                    # the Shepard value stands at the water's centroid about the ghost, offset c = sum V W e /
+                    # sum V W: carried to the ghost, and on to the particle, by the hydrostatic gradient
+                    # -rho0 g / c0^2 along z (Fourtakas' linearisation of eq. 17), rho_g = rho_S + hydro c_z.
+                    # A ghost above the surface or by a corner then reads the surface's density, not the
+                    # mean of the deeper water under it (which pushed the top particle off the side walls)
+                    rg += hydro * (s2 if three else s1) / svw
+                    back = twice * n2 * hydro
                 rho[i] = max(rg + back, rho0)
                 face_rho[i] = max(rg + 0.5 * back, rho0)
                 if velocity_mode > 0:
@@ -284,10 +293,10 @@ class GhostPass:
         total = done[-1] if nb else 0
         self.bounds[:] = n_fluid + np.searchsorted(done, total * np.arange(BLOCKS + 1) / BLOCKS, side="right")
 
-    def __call__(self, n_fluid, p, speed, start, offsets, rho0, velocity_mode, dry_share, face_rho):
+    def __call__(self, n_fluid, p, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, face_rho):
         """Every boundary row's density (velocity with velocity_mode > 0) and face density."""
         self.compiled[1](n_fluid, self.bounds, self.cells, p.pos, p.vel, p.rho, p.mass, p.h, p.normal, p.depth,
-                         p.kind, p.body, speed, start, offsets, rho0, velocity_mode, dry_share, face_rho)
+                         p.kind, p.body, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, face_rho)
 
 
 def build(kernel):

@@ -208,7 +208,7 @@ class Solver:
     def _boundary_values(self):
         """mDBC: every boundary particle's density (and velocity, if asked) from its ghost node."""
         self.ghost(self.n_fluid, self.p, self.speed, self.nl.start, self.grid.offsets, self.setup.rho0,
-                   self.velocity_mode, MDBC_DRY, self.face_rho)
+                   self.prm.hydro, self.velocity_mode, MDBC_DRY, self.face_rho)
 
     def face_pressures(self):
         """mDBC: the pressure (eq. 14) at the face point of every active boundary row (NaN for fluid rows)."""

@@ -198,12 +198,11 @@ def cases():
                      "h = 1.5 dx: spurious speeds reach 1.14% of sqrt(gH), against the 1% criterion (0.37% at "
                      "h = sqrt(2) dx; 0.68% at 2 cm); h = 1.5 dx halves the piston wave's error (docs/validation.md)")
     known_still = {"modern": "",
-                   "modern + mDBC": "spurious speeds reach 4.5% of sqrt(gH) at dx = 2 cm and 2.8% at 1 cm (4.2% and "
-                                    "2.6% at h = sqrt(2) dx), against the 1% criterion: at t = 0.08 s, the surface "
-                                    "particle beside each side wall, "
-                                    "while the whole column bounces at 1.5% as mDBC replaces the start's boundary "
-                                    "densities in the first 0.1 s (2.8% at 2 cm while the side walls' rows were "
-                                    "fitted to the tank's height)"}
+                   "modern + mDBC": "spurious speeds reach 2.55% of sqrt(gH) at dx = 2 cm and 1.59% at 1 cm, against "
+                                    "the 1% criterion, at t = 0.06-0.1 s, the surface particle beside each side wall, "
+                                    "while the whole column bounces as mDBC takes over the start's boundary densities "
+                                    "(4.5% and 2.8% before the Shepard values near the surface were carried by the "
+                                    "hydrostatic gradient, core/mdbc.py; docs/stability.md)"}
     for label, extra in (("modern", []), ("modern + mDBC", ["boundary.method=mdbc"])):
         ov = ["physics.profile=modern", *extra]
         rows.append(Case(f"{label}: H = 0.6 m onto a wall", "scheme profiles", "tall_dam_break_wall",
