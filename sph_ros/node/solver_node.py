@@ -385,10 +385,13 @@ class SolverBase:
             self.get_logger().error(f"writing outputs failed: {e}")
             self._finish("failed", f"writing outputs: {e}")
             return
-        if counts is not None and self.drives and len(sim.records) > samples:
+        ended = sim.t >= self.t_end - 1e-12
+        # lockstep: the commands for the next control period; none is awaited past t_end, where no step
+        # follows (a controller that exits at t_end may never send it, and the run would wait out the timeout)
+        if counts is not None and self.drives and len(sim.records) > samples and not ended:
             self._await_commands(counts)
         self._pace()
-        if sim.t >= self.t_end - 1e-12:
+        if ended:
             self._finish("ok", "")
 
     def _apply_commands(self):
