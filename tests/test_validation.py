@@ -2,6 +2,7 @@
 resolutions, the report and plots are written, and the errors against the references stay within
 tolerances taken from the references themselves (their scatter, or the physics a coarse weakly
 compressible run cannot have), under both profiles unless a test says otherwise."""
+import argparse
 import json
 import math
 
@@ -10,6 +11,7 @@ import pytest
 from sph_ros.cli import main as cli_main
 from sph_ros.scene.profiles import PROFILE_NAMES, PROFILES
 from sph_ros.validation.cases import CASES
+from sph_ros.validation.command import add_arguments
 
 pytestmark = pytest.mark.slow
 BOTH = pytest.mark.parametrize("profile", PROFILE_NAMES)
@@ -157,8 +159,8 @@ def test_wall_pressure_plateau_and_noise(report):
     # reaches the wall 0.03-0.09 m deep by Ritter's solution over T = t sqrt(g/H) = 2.5-4, i.e. 2-6 particles:
     # the water it brings is known to about one particle in four, so the plateau is held to 30 %. The acoustic
     # noise of the modern scheme must not dominate the signal (sd / mean <= 0.3, issue 14's bound). The
-    # seed's scheme (no density diffusion) is known to be dominated by that noise (sd / mean 1.7-2.5
-    # here): it is reported, not bounded.
+    # seed's scheme (no density diffusion) is known to be dominated by that noise (sd / mean 7-13 at the
+    # quick resolutions): it is reported, not bounded.
     _, doc = report
     r = finest(doc, "wall_pressure_2d", "modern")
     assert r["values"]["plateau_P1_experiment"] == pytest.approx(0.54, abs=0.01)  # the window is the plateau
@@ -189,11 +191,8 @@ def test_an_unknown_case_is_refused(tmp_path, capsys):
 
 
 def test_repeated_flags_add_up():
-    # `--set a=1 --set b=2` must keep both overrides (as `sph-ros run --set` does); the last one alone
-    # silently ran every mDBC comparison of one session under dynamic boundaries
-    import argparse
-
-    from sph_ros.validation.command import add_arguments
+    # `--set a=1 --set b=2` must keep both overrides (as `sph-ros run --set` does): with the last one alone,
+    # an mDBC comparison given a second override ran without its first
     p = argparse.ArgumentParser()
     add_arguments(p)
     a = p.parse_args(["--set", "physics.alpha=0.02", "--set", "boundary.method=mdbc", "time.cfl=0.2",
