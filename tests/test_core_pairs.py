@@ -110,6 +110,7 @@ def _reference_rates(s, pos=None, vel=None, rho=None):
     f, dfdq, norms = _shape(sch.kernel, q)
     norm = norms[dim - 2]
     grad = np.where(near, norm / hij ** (dim + 1) * dfdq / r, 0.0)[..., None] * d  # grad_i W_ij
+    grad *= st.gradient_scale  # resolution.gradient: lattice, 1 / the start lattice's gradient moment
     wij = np.where(near, norm / hij ** dim * f, 0.0)
     v = vel[:, None, :] - vel[None, :, :]
     vdotr = (v * d).sum(axis=-1)
@@ -138,26 +139,31 @@ def _reference_rates(s, pos=None, vel=None, rho=None):
     return acc, drho, xsph
 
 
-SCHEMES = [  # (kernel, delta-SPH variant, tensile, XSPH eps, particle masses): every option of the pair loops
-    ("cubic_spline", None, False, 0.5, "uniform"), ("wendland_c2", None, False, 0.5, "uniform"),
-    ("cubic_spline", "molteni", False, 0.5, "uniform"), ("cubic_spline", "fourtakas", False, 0.5, "uniform"),
-    ("wendland_c2", "fourtakas", True, 0.5, "uniform"), ("cubic_spline", None, True, 0.5, "uniform"),
-    ("wendland_c2", "fourtakas", False, 0.0, "uniform"), ("wendland_c2", "fourtakas", False, 0.0, "hydrostatic"),
-    ("cubic_spline", "molteni", True, 0.5, "hydrostatic")]
+SCHEMES = [  # (kernel, delta-SPH variant, tensile, XSPH eps, particle masses, gradient): every option of the pair loops
+    ("cubic_spline", None, False, 0.5, "uniform", "kernel"), ("wendland_c2", None, False, 0.5, "uniform", "kernel"),
+    ("cubic_spline", "molteni", False, 0.5, "uniform", "kernel"),
+    ("cubic_spline", "fourtakas", False, 0.5, "uniform", "kernel"),
+    ("wendland_c2", "fourtakas", True, 0.5, "uniform", "kernel"), ("cubic_spline", None, True, 0.5, "uniform", "kernel"),
+    ("wendland_c2", "fourtakas", False, 0.0, "uniform", "kernel"),
+    ("wendland_c2", "fourtakas", False, 0.0, "hydrostatic", "kernel"),
+    ("cubic_spline", "molteni", True, 0.5, "hydrostatic", "kernel"),
+    ("wendland_c2", "fourtakas", False, 0.0, "hydrostatic", "lattice"),
+    ("cubic_spline", "molteni", True, 0.5, "uniform", "lattice")]
 
 
-def _options(kernel, diffusion, tensile, xsph=0.5, mass="uniform"):
+def _options(kernel, diffusion, tensile, xsph=0.5, mass="uniform", gradient="kernel"):
     ov = [f"resolution.kernel={kernel}", f"physics.tensile_correction={'true' if tensile else 'false'}",
-          f"physics.xsph_eps={xsph}", f"physics.mass={mass}"]
+          f"physics.xsph_eps={xsph}", f"physics.mass={mass}", f"resolution.gradient={gradient}"]
     if diffusion:
         ov += ["physics.density_diffusion=0.1", f"physics.diffusion_variant={diffusion}"]
     return ov
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-@pytest.mark.parametrize("kernel,diffusion,tensile,xsph,mass", SCHEMES)
-def test_rates_match_direct_evaluation(dim, kernel, diffusion, tensile, xsph, mass):
-    s = _flowing(dim, overrides=_options(kernel, diffusion, tensile, xsph, mass))
+@pytest.mark.parametrize("kernel,diffusion,tensile,xsph,mass,gradient", SCHEMES)
+def test_rates_match_direct_evaluation(dim, kernel, diffusion, tensile, xsph, mass, gradient):
+    s = _flowing(dim, overrides=_options(kernel, diffusion, tensile, xsph, mass, gradient))
+    assert (s.setup.gradient_scale != 1.0) == (gradient == "lattice")
     if mass == "hydrostatic":  # the fluid's masses differ with the start depth: the loops read each one
         assert np.ptp(s.p.mass[:s.n_fluid]) > 1e-3 * s.p.mass[:s.n_fluid].mean()
     s._rates()

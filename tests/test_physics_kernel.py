@@ -60,3 +60,36 @@ def test_central_values_are_the_published_ones():
     assert CUBIC_SPLINE.w(0.0, H, 2) == pytest.approx(10.0 / (7.0 * math.pi * H * H))  # eq. 9
     assert WENDLAND_C2.w(0.0, H, 2) == pytest.approx(7.0 / (4.0 * math.pi * H * H))  # alpha_D = 7/(4 pi h^2)
     assert WENDLAND_C2.w(0.0, H, 3) == pytest.approx(21.0 / (16.0 * math.pi * H ** 3))
+
+
+@pytest.mark.parametrize("kernel,h_over_dx", [("cubic_spline", 1.3), ("wendland_c2", 1.5), ("wendland_c2", 2 ** 0.5)])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_the_lattice_gradient_is_exact_for_a_linear_field(kernel, h_over_dx, dim):
+    # resolution.gradient: lattice divides grad W by the start lattice's gradient moment M (Quinlan, Basa &
+    # Lastiwka 2006: on a lattice the SPH gradient of a linear field is M times the exact one, M != 1): then
+    # sum_j V (f_j - f_i) grad_i W_ij of f = a . x is a on that lattice, to round-off, where the kernel's own
+    # gradient is off by 1 - M (0.3 % for Wendland C2 at 1.5 dx in 2D, 1.1 % for the cubic spline at 1.3 dx).
+    from sph_ros.scene.derived import gradient_scale
+    from sph_ros.scene.faces import lattice as fill
+    from sph_ros.scene.loader import load_scene
+
+    dx = 0.01
+    box = [0.6] * dim
+    scene = {"name": "lattice", "dimensions": dim, "resolution": {"dx": dx, "kernel": kernel, "h_over_dx": h_over_dx,
+                                                                  "gradient": "lattice"},
+             "time": {"t_end": 0.1}, "tank": {"min": [0.0] * dim, "max": box},
+             "fluid": [{"min": [0.0] * dim, "max": box}]}
+    scale = gradient_scale(load_scene(scene))
+    kern, h = KERNELS[kernel], h_over_dx * dx
+    pts = fill(np.zeros(dim), np.full(dim, 0.2), dx, False)
+    xi = pts[np.argmin(np.linalg.norm(pts - 0.1, axis=1))]
+    a = np.array([0.7, -1.9, 0.4][:dim])
+    e = xi - pts  # x_i - x_j
+    r = np.linalg.norm(e, axis=1)
+    near = (r > 0) & (r < kern.support * h)
+    grad = np.array([kern.dw_dr(x, h, dim) / x for x in r[near]])[:, None] * e[near]  # grad_i W_ij
+    plain = (dx ** dim * ((pts[near] - xi) @ a)[:, None] * grad).sum(axis=0)
+    moment = plain @ a / (a @ a)
+    assert abs(moment - 1.0) > 5e-4  # the kernel's own gradient is not exact on the lattice
+    assert scale == pytest.approx(1.0 / moment, rel=1e-12)
+    np.testing.assert_allclose(scale * plain, a, rtol=1e-10)

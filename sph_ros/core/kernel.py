@@ -9,6 +9,7 @@ constant there, so shape_of's test on it folds away.
 import math
 from dataclasses import dataclass
 
+import numpy as np
 from numba import njit
 
 
@@ -96,6 +97,19 @@ class Kernel:
     def dw_dr(self, r, h, dim):
         """Radial derivative dW/dr; grad W = dW/dr r_vec / r."""
         return self.norm(dim) / h ** (dim + 1) * self.dshape(r / h)
+
+    def gradient_moment(self, offsets, volume, h):
+        """The gradient moment of a particle's neighbours at `offsets` (x_j - x_i, each of `volume`): the mean
+        diagonal entry of sum_j V x_ji (grad_i W_ij)^T, which is 1 where the discrete gradient
+        sum_j V (f_j - f_i) grad_i W_ij of a linear f is exact (Quinlan, Basa & Lastiwka 2006)."""
+        offsets = np.asarray(offsets, float)
+        r = np.linalg.norm(offsets, axis=1)
+        near = (r > 0.0) & (r < self.support * h)
+        e, r = offsets[near], r[near]
+        dim = offsets.shape[1]
+        dw = np.array([self.dw_dr(x, h, dim) for x in r])
+        # x_ji = e and grad_i W_ij = -dW/dr e / r, so each diagonal entry is -sum V e_d^2 dW/dr / r
+        return float(-(volume * (e * e).sum(axis=1) * dw / r).sum() / dim)
 
 
 CUBIC_SPLINE = Kernel("cubic_spline", CUBIC, 2.0, (2.0 / 3.0, 10.0 / (7.0 * math.pi), 1.0 / math.pi),

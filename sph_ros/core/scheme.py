@@ -32,3 +32,4 @@ class Params(NamedTuple):
     gamma: float  # Tait exponent
     dp: float  # particle spacing (the tensile term's W(dp))
     hydro: float  # rho0 g / c0^2: the linearised hydrostatic density gradient of Fourtakas' term
+    gscale: float  # the kernel gradient's factor: 1, or 1 / the start lattice's gradient moment (resolution.gradient)

@@ -35,6 +35,7 @@ class SolverSetup:
     density: str = "continuity"  # or "summation" (eq. 12)
     scheme: Scheme = Scheme()  # kernel, delta-SPH variant, tensile correction, XSPH: compiled per value
     delta: float = 0.0  # delta-SPH coefficient (scheme.diffusion != "none")
+    gradient_scale: float = 1.0  # every pair's kernel gradient times this (resolution.gradient, scene/derived.py)
     integrator: str = "predictor_corrector"  # core/stepping.py
     boundary: str = "dbc"  # dynamic boundary particles (seed), or "mdbc" (core/mdbc.py)
     boundary_velocity: str = "wall"  # mdbc: the wall's own velocity, or "no_slip" / "free_slip" extrapolated
@@ -53,7 +54,7 @@ class SolverSetup:
         """The run-time numbers of the pair loops, by name."""
         return Params(alpha=self.alpha, eps_xsph=self.xsph_eps, g=self.g, delta=self.delta, c0=self.c0,
                       rho0=self.rho0, b=self.b, gamma=self.gamma, dp=self.dp,
-                      hydro=self.rho0 * self.g / (self.c0 * self.c0))
+                      hydro=self.rho0 * self.g / (self.c0 * self.c0), gscale=self.gradient_scale)
 
 
 MDBC_DRY = 0.1  # mDBC: a ghost node whose Shepard sum is below this share of a full kernel counts as dry

@@ -66,7 +66,8 @@ def _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, hij, vdotr, zij, rhoi, rhoj, p
     inside = 1.0 if (r2 < support2 * hij * hij) & (r2 >= 1e-24) else 0.0
     q = r * ih
     ihd = ih * ih if dim == 2 else ih * ih * ih
-    fac = inside * norm * ihd * ih * dshape_over_r(kid, q, ih, inv_r)
+    # grad_i W = fac r_ij, times gscale: 1 / the start lattice's gradient moment (resolution.gradient: lattice)
+    fac = inside * prm.gscale * norm * ihd * ih * dshape_over_r(kid, q, ih, inv_r)
     # approaching pairs only: with v_ij . r_ij clipped at 0, Pi_ij = 0 for receding ones
     pi_ij, mu = viscosity(min(vdotr, 0.0), hij, prm.alpha, ci, cj, inv_d, inv_rho)
     pij = pri + prj + pi_ij

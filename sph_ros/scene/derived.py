@@ -5,6 +5,7 @@ from ..core.eos import seed_c0
 from ..core.kernel import by_name
 from ..core.scheme import Scheme
 from ..core.stepping import acoustic_cfl
+from .faces import lattice
 
 
 def spacing(scene):
@@ -86,3 +87,19 @@ def estimate_particles(scene):
     parts = memory_parts(scene)
     fluid = sum(n for f, _, n, _ in parts if f == "resolution.dx")
     return int(fluid), int(sum(n for f, _, n, _ in parts if f != "resolution.dx"))
+
+
+def gradient_scale(scene):
+    """The factor of every pair's kernel gradient: 1 (`resolution.gradient: kernel`, the kernel's own), or
+    1 / M (`lattice`), M the gradient moment of the scene's start lattice (core/kernel.py gradient_moment),
+    so that on that lattice the SPH gradient of a linear field is exact. M is 0.997 for Wendland C2 at
+    h = 1.5 dx in 2D and 1.0006 in 3D, 1.011 for the cubic spline at 1.3 dx in 2D."""
+    r = scene.resolution
+    if r.gradient != "lattice":
+        return 1.0
+    dim, dx, h = scene.dimensions, r.dx, r.h_over_dx * r.dx
+    kern = by_name(r.kernel)
+    reach = (int(np.ceil(kern.support * h / dx)) + 2) * dx
+    pts = lattice(np.full(dim, -reach), np.full(dim, reach), dx, r.lattice == "staggered")
+    centre = pts[np.argmin(np.linalg.norm(pts, axis=1))]
+    return 1.0 / kern.gradient_moment(pts - centre, dx ** dim, h)

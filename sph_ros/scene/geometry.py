@@ -18,7 +18,8 @@ from ..core.eos import hydrostatic_density
 from ..core.particles import FLUID, PISTON, STRUCTURE, WALL, ParticleSet
 from ..core.solver import SolverSetup
 from ..core.wavemaker import PistonDrive
-from .derived import boundary_h, domain_box, scheme_of, sound_speed, spacing, support, tank_box, water_depth
+from .derived import (boundary_h, domain_box, gradient_scale, scheme_of, sound_speed, spacing, support, tank_box,
+                      water_depth)
 from .faces import dedupe as _dedupe
 from .faces import face as _face
 from .faces import lattice
@@ -187,9 +188,9 @@ def build_setup(scene):
     return SolverSetup(
         particles=parts, domain_lo=lo, domain_hi=hi, rho0=rho0, g=g, c0=c0, gamma=gamma, alpha=phys.alpha,
         xsph_eps=phys.xsph_eps, dp=bld.dx, dt=t.dt, cfl=t.cfl, density=phys.density,
-        scheme=scheme_of(scene), delta=phys.density_diffusion, integrator=t.integrator,
-        verlet_steps=t.verlet_steps, boundary=scene.boundary.method, boundary_velocity=scene.boundary.velocity,
-        density_floor=scene.boundary.density_floor,
+        scheme=scheme_of(scene), delta=phys.density_diffusion, gradient_scale=gradient_scale(scene),
+        integrator=t.integrator, verlet_steps=t.verlet_steps, boundary=scene.boundary.method,
+        boundary_velocity=scene.boundary.velocity, density_floor=scene.boundary.density_floor,
         rho_band=tuple(scene.guards.density_band), drives=drives, solids=solid_regions(scene))
 
 

@@ -33,6 +33,7 @@ from ..core.stepping import acoustic_cfl
 PROFILES = {
     "seed": {("resolution", "kernel"): "cubic_spline",
              ("resolution", "h_over_dx"): 1.3,
+             ("resolution", "gradient"): "kernel",
              ("physics", "density_diffusion"): 0.0,
              ("physics", "diffusion_variant"): "molteni",
              ("physics", "xsph_eps"): 0.5,
@@ -44,6 +45,7 @@ PROFILES = {
              ("boundary", "density_floor"): False},
     "modern": {("resolution", "kernel"): "wendland_c2",
                ("resolution", "h_over_dx"): 1.5,
+               ("resolution", "gradient"): "kernel",
                ("physics", "density_diffusion"): 0.1,
                ("physics", "diffusion_variant"): "fourtakas",
                ("physics", "xsph_eps"): 0.0,

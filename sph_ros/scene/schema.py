@@ -109,6 +109,7 @@ SCHEMA = {
         "boundary_layers": F(int, 2, lo=1, hi=4),
         "lattice": F(str, "cartesian", choices=("cartesian", "staggered")),
         "kernel": F(str, None, choices=("cubic_spline", "wendland_c2"), nullable=True),  # null: the profile's
+        "gradient": F(str, None, choices=("kernel", "lattice"), nullable=True),  # null: the profile's
     },
     "physics": {
         "rho0": F(float, 1000.0, lo=1.0, hi=1e5),
