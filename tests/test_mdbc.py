@@ -6,8 +6,9 @@ order corrected system at the ghost node x_g = x_b + 2 d_b n_b, solved with nump
 extrapolated back to the particle and to its face, floored at rho0, or where the system's determinant is
 under the gate DET_LIMIT the Shepard value, which stands at the water's centroid about the ghost, carried
 to the ghost and back by the hydrostatic gradient -rho0 g / c0^2 along z; a ghost node whose Shepard sum
-is under the dry share keeps the particle's dynamic density, floored at rho0. Agreement to round-off
-(1e-9 relative).
+is under the dry share keeps the particle's dynamic density, floored at rho0, and one under the wet share
+(a ghost by the free surface) gives the face its value and leaves the particle its dynamic density.
+Agreement to round-off (1e-9 relative).
 """
 from pathlib import Path
 
@@ -17,7 +18,7 @@ import pytest
 from sph_ros.core.kernel import KERNELS
 from sph_ros.core.mdbc import DET_LIMIT
 from sph_ros.core.particles import FLUID, WALL
-from sph_ros.core.solver import MDBC_DRY, Solver
+from sph_ros.core.solver import MDBC_DRY, MDBC_WET, Solver
 from sph_ros.scene import load_scene
 from sph_ros.scene.geometry import build_setup
 
@@ -66,8 +67,9 @@ def _reference(s):
             g[-1] = -hydro
             rg = rhs[0] / a[0, 0] - centroid @ g
         back = -2.0 * p.depth[b] * p.normal[b] @ g
-        rho[k] = max(rg + back, s.setup.rho0)
         face[k] = max(rg + 0.5 * back, s.setup.rho0)
+        if a[0, 0] >= MDBC_WET:  # else a ghost by the free surface: the particle keeps its dynamic density
+            rho[k] = max(rg + back, s.setup.rho0)
     return rho, face
 
 
@@ -81,6 +83,7 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
     nf, na = s.n_fluid, s.n_active
     wet = np.isfinite(face)
     assert wet.sum() > 20 and (~wet).sum() > 20
+    assert (wet & (s.imposed[nf:na] == 0)).sum() > 5  # ghosts by the free surface: face value, dynamic density
     np.testing.assert_array_equal(np.isfinite(s.face_rho[nf:na]), wet)
     np.testing.assert_allclose(s.p.rho[nf:na], rho, rtol=1e-9)
     np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)

@@ -11,7 +11,12 @@ fluid around x_g gives the density there and its gradient by a first-order corre
 a (d+1) x (d+1) system solved here by Gauss elimination; where it is ill-conditioned (|det| below
 DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard value
 sum m W / sum V W is taken with no gradient, and where the ghost sees almost no fluid the particle
-stays a dynamic (DBC) one, its density floored at rho0 as well. (Without the gate, the extrapolation
+stays a dynamic (DBC) one, its density floored at rho0 as well. Where its Shepard sum is under the wet
+share (solver.MDBC_WET, 0.7 of a full support: a ghost by the free surface) the face still takes the
+ghost's value, but the particle keeps its dynamic density: imposed there, the extrapolation through the
+deeper water set the wall beside the water's top row to the hydrostatic value while that row, short of
+neighbours above, settled denser, and the two pushed the top particle off each side wall (still water
+at 2.55 % of sqrt(g H), against 0.73 % with the dynamic density, docs/stability.md). (Without the gate, the extrapolation
 from a thin layer over the beach of the stability suite's flume gave boundary densities of 2 rho0 and
 shot fluid particles off at 30-260 m/s.) The boundary particle gets the value extrapolated back to
 itself, rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull
@@ -116,12 +121,14 @@ def _compile(kernel, dim):
 
     @njit(parallel=True, fastmath=True, cache=True)
     def ghost_values(n_fluid, bounds, cells, pos, vel, rho, mass, h, normal, depth, kind, body, speed, start, offsets,
-                     rho0, hydro, velocity_mode, dry_share, face_rho):
+                     rho0, hydro, velocity_mode, dry_share, wet_share, face_rho, imposed):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
         and the particle keeps its dynamic-boundary density (continuity, as DBC), so the corners and the
-        covered faces where no water reaches the ghost still push back. The wall velocity is the
+        covered faces where no water reaches the ghost still push back. Below wet_share (a ghost by a free
+        surface) the face still gets the ghost's value but the particle keeps its dynamic density: imposed[i]
+        is 1 where the ghost set the particle's density, else 0. The wall velocity is the
         piston's speed along x for piston particles, else zero. hydro: rho0 g / c0^2, the hydrostatic density
         gradient (along -z) a Shepard value is carried by."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
@@ -136,6 +143,7 @@ def _compile(kernel, dim):
             for i in range(bounds[blk], bounds[blk + 1]):
                 ux = speed[body[i]] if kind[i] == PISTON else 0.0  # the wall's velocity (along x)
                 c0 = cells[i - n_fluid]
+                imposed[i] = 0
                 if c0 < 0:  # no water near the ghost: the particle stays a dynamic one (DBC)
                     face_rho[i] = np.nan
                     rho[i] = max(rho[i], rho0)  # pushes, never pulls (DualSPHysics floors boundaries so)
@@ -246,8 +254,12 @@ def _compile(kernel, dim):
                     # mean of the deeper water under it (which pushed the top particle off the side walls)
                     rg += hydro * (s2 if three else s1) / svw
                     back = twice * n2 * hydro
-                rho[i] = max(rg + back, rho0)
                 face_rho[i] = max(rg + 0.5 * back, rho0)
+                if cw * svw >= wet_share:
+                    rho[i] = max(rg + back, rho0)
+                    imposed[i] = 1
+                else:  # a ghost by the free surface: the particle's own (DBC) density balances the top row
+                    rho[i] = max(rho[i], rho0)
                 if velocity_mode > 0:
                     v0 /= svw
                     v1 /= svw
@@ -293,10 +305,13 @@ class GhostPass:
         total = done[-1] if nb else 0
         self.bounds[:] = n_fluid + np.searchsorted(done, total * np.arange(BLOCKS + 1) / BLOCKS, side="right")
 
-    def __call__(self, n_fluid, p, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, face_rho):
-        """Every boundary row's density (velocity with velocity_mode > 0) and face density."""
+    def __call__(self, n_fluid, p, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, wet_share, face_rho,
+                 imposed):
+        """Every boundary row's density (velocity with velocity_mode > 0), face density, and whether the
+        ghost imposed the density (imposed)."""
         self.compiled[1](n_fluid, self.bounds, self.cells, p.pos, p.vel, p.rho, p.mass, p.h, p.normal, p.depth,
-                         p.kind, p.body, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, face_rho)
+                         p.kind, p.body, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, wet_share,
+                         face_rho, imposed)
 
 
 def build(kernel):

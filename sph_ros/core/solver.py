@@ -58,6 +58,7 @@ class SolverSetup:
 
 
 MDBC_DRY = 0.1  # mDBC: a ghost node whose Shepard sum is below this share of a full kernel counts as dry
+MDBC_WET = 0.7  # mDBC: below this share (a ghost by the free surface) the particle keeps its dynamic density
 
 
 class BlowUp(RuntimeError):
@@ -122,7 +123,7 @@ class Solver:
         """Back to the scene's initial state. The per-row arrays of the last run are released before the
         new ones are made, so that a reset needs no more memory than the first start."""
         self.nl = self.integrator = self.acc = self.xsph = self.drho = self.prho2 = self.csound = None
-        self.dtmin = self.num = self.den = self.crossed = self.face_rho = None
+        self.dtmin = self.num = self.den = self.crossed = self.face_rho = self.imposed = None
         order = np.argsort(self.p.pid, kind="stable")
         if np.any(order != np.arange(self.p.n)):
             self.p.permute(order)
@@ -163,6 +164,7 @@ class Solver:
         self.guard_scratch = np.zeros((itg.CHUNKS, itg.GUARD_SLOTS + len(self.penetrations_by)), np.int64)
         self.integrator = INTEGRATORS[self.setup.integrator](self)
         self.face_rho = np.zeros(n) if self.ghost else None  # mdbc: the density at each face point
+        self.imposed = np.zeros(n, np.uint8) if self.ghost else None  # mdbc: 1 where the ghost set the density
         self.near = np.zeros(self.grid.ncells, np.uint64)  # per cell: the solids a particle there may be inside
         self.bound = math.inf  # the time-step bound of the last rates (before the CFL factor)
         self._rebuild()
@@ -204,12 +206,12 @@ class Solver:
                                       self.acc, self.drho, self.xsph, self.dtmin)
         if self.ghost:  # mDBC: the densities of boundary particles with a wet ghost come from it
             nb = slice(self.n_fluid, self.n_active)
-            self.drho[nb][np.isfinite(self.face_rho[nb])] = 0.0
+            self.drho[nb][self.imposed[nb] == 1] = 0.0
 
     def _boundary_values(self):
         """mDBC: every boundary particle's density (and velocity, if asked) from its ghost node."""
         self.ghost(self.n_fluid, self.p, self.speed, self.nl.start, self.grid.offsets, self.setup.rho0,
-                   self.prm.hydro, self.velocity_mode, MDBC_DRY, self.face_rho)
+                   self.prm.hydro, self.velocity_mode, MDBC_DRY, MDBC_WET, self.face_rho, self.imposed)
 
     def face_pressures(self):
         """mDBC: the pressure (eq. 14) at the face point of every active boundary row (NaN for fluid rows)."""

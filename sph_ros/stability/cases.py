@@ -195,14 +195,9 @@ def cases():
     rows.append(Case("1 cm wet bed", "thin layers", "wet_bed", "column onto a 1 cm wet bed, two particles deep",
                      STABLE, checks=(_hammer(10), NO_LEAK)))
     lattice_known = ("at dx = 1 cm the square start lattice rearranges at t = 1.0-1.7 s under the profile's "
-                     "h = 1.5 dx: spurious speeds reach 1.14% of sqrt(gH), against the 1% criterion (0.37% at "
-                     "h = sqrt(2) dx; 0.68% at 2 cm); h = 1.5 dx halves the piston wave's error (docs/validation.md)")
-    known_still = {"modern": "",
-                   "modern + mDBC": "spurious speeds reach 2.55% of sqrt(gH) at dx = 2 cm and 1.59% at 1 cm, against "
-                                    "the 1% criterion, at t = 0.06-0.1 s, the surface particle beside each side wall, "
-                                    "while the whole column bounces as mDBC takes over the start's boundary densities "
-                                    "(4.5% and 2.8% before the Shepard values near the surface were carried by the "
-                                    "hydrostatic gradient, core/mdbc.py; docs/stability.md)"}
+                     "h = 1.5 dx: spurious speeds reach 1.14% of sqrt(gH) under DBC and 1.00% under mDBC, "
+                     "against the 1% criterion (0.37% at h = sqrt(2) dx; 0.68% / 0.73% at 2 cm); h = 1.5 dx halves "
+                     "the piston wave's error (docs/validation.md)")
     for label, extra in (("modern", []), ("modern + mDBC", ["boundary.method=mdbc"])):
         ov = ["physics.profile=modern", *extra]
         rows.append(Case(f"{label}: H = 0.6 m onto a wall", "scheme profiles", "tall_dam_break_wall",
@@ -210,8 +205,7 @@ def cases():
                          full=["resolution.dx=0.01"], checks=(_hammer(10), NO_LEAK)))
         rows.append(Case(f"{label}: still water 10 s", "scheme profiles", "still_water",
                          f"0.2 m of still water for 10 s under the {label} scheme", STABLE, both=ov,
-                         full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known=known_still[label],
-                         known_full="" if extra else lattice_known))
+                         full=["resolution.dx=0.01"], sample_every=0.01, checks=rest, known_full=lattice_known))
         rows.append(Case(f"{label}: piston waves", "scheme profiles", "wave_flume",
                          f"the flume's piston waves under the {label} scheme", STABLE, both=ov,
                          quick=["time.t_end=3.0"], checks=(NO_LEAK,)))
