@@ -29,11 +29,13 @@ The pass is compiled per kernel and dimension (constants of the code, as in the 
 particles share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's
 factors alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
 pair, and one division per pair gives both 1/rho_j and 1/r. With every neighbour rebuild (`rebuild`)
-each boundary row's ghost cell is found once, with -1 where no fluid is in its cells (the ghost stays
-dry until the next rebuild: the cells are support + skin wide and nothing moves more than half the
-skin in between), and the rows are cut into BLOCKS runs of about equal work (fluid candidates in the
-ghost's cells), which the threads share: the boundary rows are sorted by cell, so equal-sized runs
-left one thread with the wet walls and the other with the dry ones.
+each ghost gets the list of fluid particles within the kernel's reach plus the skin (nothing moves more
+than half the skin before the next rebuild, so the list holds every neighbour until then; an empty list
+is a dry ghost), and the rows are cut into BLOCKS runs of about equal work (list lengths), which the
+threads share: the boundary rows are sorted by cell, so equal-sized runs left one thread with the wet
+walls and the other with the dry ones. Scanning the ghost's 3^dim cells at every rate evaluation
+instead cost 1.66x DBC's step in a 3D dam break of 10 688 particles (1.41x with the lists) and 1.51x at
+51 104 (1.22x), docs/performance.md.
 """
 import math
 
@@ -42,7 +44,6 @@ from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
 from .kernel import dshape_of, shape_of
-from .neighbours import cell_of
 from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
@@ -90,7 +91,7 @@ def _solve(a, b, n):
 
 
 def _compile(kernel, dim):
-    """(ghost_cells, ghost_values) for one kernel and dimension, compiled once per process."""
+    """(ghost_lists, ghost_values) for one kernel and dimension, compiled once per process."""
     key = (kernel.name, dim)
     if key in _CACHE:
         return _CACHE[key]
@@ -99,29 +100,47 @@ def _compile(kernel, dim):
     nd = dim + 1
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
-    @njit(cache=True)
-    def ghost_cells(n_fluid, n_active, pos, normal, depth, start, origin, inv_cell, shape, strides, offsets, cells,
-                    work):
-        """cells[b - n_fluid]: the grid cell of boundary row b's ghost node, -1 where the cells around it
-        hold no fluid or it lies at the grid's edge (dry); work[b - n_fluid]: what its pass scans, the
-        fluid candidates plus one per cell (1 for a dry row)."""
+    @njit(parallel=True, cache=True)
+    def ghost_lists(n_fluid, n_active, pos, normal, depth, start, origin, inv_cell, shape, strides, offsets, reach2,
+                    first, cap, nbr, count):
+        """count[b - n_fluid]: the fluid particles within sqrt(reach2) of boundary row b's ghost node (0 where
+        it lies at the grid's edge: dry), the first cap[b - n_fluid] of them written to nbr from
+        first[b - n_fluid] on."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
-        xg = np.empty(dim)
-        for b in range(n_fluid, n_active):
-            for d in range(dim):
-                xg[d] = pos[b, d] + 2.0 * depth[b] * normal[b, d]
-            c0, inside = cell_of(xg, origin, inv_cell, shape, strides)
-            cand = 0
+        for b in prange(n_fluid, n_active):
+            r = b - n_fluid
+            twice = 2.0 * depth[b]
+            g0 = pos[b, 0] + twice * normal[b, 0]
+            g1 = pos[b, 1] + twice * normal[b, 1]
+            g2 = pos[b, -1] + twice * normal[b, -1]
+            i0 = int((g0 - origin[0]) * inv_cell)
+            i1 = int((g1 - origin[1]) * inv_cell)
+            c0 = i0 * strides[0] + i1 * strides[1]
+            inside = 1 <= i0 <= shape[0] - 2 and 1 <= i1 <= shape[1] - 2  # a whole stencil about the cell
+            if three:
+                i2 = int((g2 - origin[2]) * inv_cell)
+                c0 += i2 * strides[2]
+                inside = inside and 1 <= i2 <= shape[2] - 2
+            k = 0
             if inside:
                 for o in offsets:
-                    cand += start[c0 + o + 1] - start[c0 + o]
-            cells[b - n_fluid] = c0 if cand > 0 else -1
-            work[b - n_fluid] = cand + offsets.shape[0] if cand > 0 else 1
+                    for j in range(start[c0 + o], start[c0 + o + 1]):
+                        e0 = pos[j, 0] - g0
+                        e1 = pos[j, 1] - g1
+                        dist2 = e0 * e0 + e1 * e1
+                        if three:
+                            e2 = pos[j, 2] - g2
+                            dist2 += e2 * e2
+                        if dist2 < reach2:
+                            if k < cap[r]:
+                                nbr[first[r] + k] = j
+                            k += 1
+            count[r] = k
 
     @njit(parallel=True, fastmath=True, cache=True)
-    def ghost_values(n_fluid, bounds, cells, pos, vel, rho, mass, h, normal, depth, kind, body, speed, start, offsets,
-                     rho0, hydro, velocity_mode, dry_share, wet_share, face_rho, imposed):
+    def ghost_values(n_fluid, bounds, first, count, nbr, pos, vel, rho, mass, h, normal, depth, kind, body, speed, rho0, hydro,
+                     velocity_mode, dry_share, wet_share, face_rho, imposed):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
@@ -142,9 +161,10 @@ def _compile(kernel, dim):
             rhs = np.empty(nd)
             for i in range(bounds[blk], bounds[blk + 1]):
                 ux = speed[body[i]] if kind[i] == PISTON else 0.0  # the wall's velocity (along x)
-                c0 = cells[i - n_fluid]
+                k0 = first[i - n_fluid]
+                k1 = k0 + count[i - n_fluid]
                 imposed[i] = 0
-                if c0 < 0:  # no water near the ghost: the particle stays a dynamic one (DBC)
+                if k0 == k1:  # no water near the ghost: the particle stays a dynamic one (DBC)
                     face_rho[i] = np.nan
                     rho[i] = max(rho[i], rho0)  # pushes, never pulls (DualSPHysics floors boundaries so)
                     if velocity_mode > 0:
@@ -163,55 +183,54 @@ def _compile(kernel, dim):
                 u0 = u1 = u2 = 0.0  # sum m f'/r e             (r[1:] / -cg)
                 m00 = m01 = m02 = m11 = m12 = m22 = 0.0  # sum m f'/r e e^T / rho   (a[1:, 1:] / -cg)
                 v0 = v1 = v2 = 0.0  # sum m f v / rho
-                for o in offsets:
-                    cc = c0 + o
-                    for j in range(start[cc], start[cc + 1]):
-                        e0 = pos[j, 0] - g0
-                        e1 = pos[j, 1] - g1
-                        dist2 = e0 * e0 + e1 * e1
-                        e2 = 0.0
+                for k in range(k0, k1):
+                    j = nbr[k]
+                    e0 = pos[j, 0] - g0
+                    e1 = pos[j, 1] - g1
+                    dist2 = e0 * e0 + e1 * e1
+                    e2 = 0.0
+                    if three:
+                        e2 = pos[j, 2] - g2
+                        dist2 += e2 * e2
+                    if dist2 >= reach2:
+                        continue
+                    dist = math.sqrt(dist2)
+                    qg = dist * ih
+                    mj = mass[j]
+                    fw = mj * shape_of(kid, qg)
+                    rj = rho[j]
+                    if dist > 0.0:
+                        inv = 1.0 / (dist * rj)  # one division: 1/rho_j = r inv, 1/r = rho_j inv
+                        vj = dist * inv
+                        fr = mj * dshape_of(kid, qg) * rj * inv
+                    else:
+                        vj = 1.0 / rj
+                        fr = 0.0
+                    vw = vj * fw
+                    vf = vj * fr
+                    sw += fw
+                    svw += vw
+                    s0 += vw * e0
+                    s1 += vw * e1
+                    t0 += vf * e0
+                    t1 += vf * e1
+                    u0 += fr * e0
+                    u1 += fr * e1
+                    m00 += vf * e0 * e0
+                    m01 += vf * e0 * e1
+                    m11 += vf * e1 * e1
+                    if three:
+                        s2 += vw * e2
+                        t2 += vf * e2
+                        u2 += fr * e2
+                        m02 += vf * e0 * e2
+                        m12 += vf * e1 * e2
+                        m22 += vf * e2 * e2
+                    if velocity_mode > 0:
+                        v0 += vw * vel[j, 0]
+                        v1 += vw * vel[j, 1]
                         if three:
-                            e2 = pos[j, 2] - g2
-                            dist2 += e2 * e2
-                        if dist2 >= reach2:
-                            continue
-                        dist = math.sqrt(dist2)
-                        qg = dist * ih
-                        mj = mass[j]
-                        fw = mj * shape_of(kid, qg)
-                        rj = rho[j]
-                        if dist > 0.0:
-                            inv = 1.0 / (dist * rj)  # one division: 1/rho_j = r inv, 1/r = rho_j inv
-                            vj = dist * inv
-                            fr = mj * dshape_of(kid, qg) * rj * inv
-                        else:
-                            vj = 1.0 / rj
-                            fr = 0.0
-                        vw = vj * fw
-                        vf = vj * fr
-                        sw += fw
-                        svw += vw
-                        s0 += vw * e0
-                        s1 += vw * e1
-                        t0 += vf * e0
-                        t1 += vf * e1
-                        u0 += fr * e0
-                        u1 += fr * e1
-                        m00 += vf * e0 * e0
-                        m01 += vf * e0 * e1
-                        m11 += vf * e1 * e1
-                        if three:
-                            s2 += vw * e2
-                            t2 += vf * e2
-                            u2 += fr * e2
-                            m02 += vf * e0 * e2
-                            m12 += vf * e1 * e2
-                            m22 += vf * e2 * e2
-                        if velocity_mode > 0:
-                            v0 += vw * vel[j, 0]
-                            v1 += vw * vel[j, 1]
-                            if three:
-                                v2 += vw * vel[j, 2]
+                            v2 += vw * vel[j, 2]
                 if cw * svw < dry_share:  # the Shepard sum sum V W: too little water at the ghost
                     face_rho[i] = np.nan
                     rho[i] = max(rho[i], rho0)
@@ -276,41 +295,59 @@ def _compile(kernel, dim):
                         if three:
                             vel[i, 2] = v2 - 2.0 * vn * n2
 
-    _CACHE[key] = ghost_cells, ghost_values
-    return ghost_cells, ghost_values
+    _CACHE[key] = ghost_lists, ghost_values
+    return ghost_lists, ghost_values
 
 
 class GhostPass:
-    """mDBC's ghost-node pass of one solver: `rebuild` with every neighbour rebuild (the ghost cells and
-    the share-out of the rows), then a call with every rate evaluation."""
+    """mDBC's ghost-node pass of one solver: `rebuild` with every neighbour rebuild (each ghost's list of
+    fluid neighbours and the share-out of the rows), then a call with every rate evaluation."""
 
     def __init__(self, kernel):
         self.kernel = kernel
-        self.cells = np.zeros(0, np.int64)  # per boundary row: its ghost's cell, -1 when dry
-        self.work = np.zeros(0, np.int64)
+        self.count = np.zeros(0, np.int64)  # per boundary row: the fluid particles in its ghost's list
+        self.cap = np.zeros(0, np.int64)  # the room each row's list has in nbr ...
+        self.first = np.zeros(0, np.int64)  # ... from here on
+        self.nbr = np.zeros(0, np.int32)
         self.bounds = np.zeros(BLOCKS + 1, np.int64)  # block k: boundary rows bounds[k]:bounds[k + 1]
         self.compiled = None
 
-    def rebuild(self, n_fluid, n_active, p, start, grid):
-        """After the particles are sorted: each boundary row's ghost cell and the BLOCKS runs of rows."""
+    def _room(self, cap):
+        """Lay the rows' lists out with room for cap entries each."""
+        self.cap = cap
+        self.first = np.concatenate(([0], np.cumsum(cap)[:-1])) if cap.shape[0] else cap.copy()
+        if self.nbr.shape[0] < cap.sum():
+            self.nbr = np.zeros(int(1.25 * cap.sum()) + 1, np.int32)
+
+    def rebuild(self, n_fluid, n_active, p, start, grid, skin):
+        """After the particles are sorted: each ghost's fluid neighbours within the kernel's reach plus the
+        skin (no particle, piston included, moves half the skin before the next rebuild), and the BLOCKS
+        runs of rows of about equal work. Each row has room for its count at the last layout plus a
+        quarter (at least 16), so that one scan does; a row that outgrew its room makes a second scan,
+        with every row's room laid out anew."""
         if self.compiled is None:
             self.compiled = _compile(self.kernel, p.dim)
         nb = n_active - n_fluid
-        if self.cells.shape[0] != nb:
-            self.cells = np.zeros(nb, np.int64)
-            self.work = np.zeros(nb, np.int64)
-        self.compiled[0](n_fluid, n_active, p.pos, p.normal, p.depth, start, grid.origin, 1.0 / grid.cell,
-                         grid.shape, grid.strides, grid.offsets, self.cells, self.work)
-        done = np.cumsum(self.work)
+        if self.count.shape[0] != nb:
+            self.count = np.zeros(nb, np.int64)
+        reach2 = (self.kernel.support * float(p.h[0]) + skin) ** 2
+        args = (n_fluid, n_active, p.pos, p.normal, p.depth, start, grid.origin, 1.0 / grid.cell, grid.shape,
+                grid.strides, grid.offsets, reach2)
+        if self.cap.shape[0] != nb:
+            self._room(np.full(nb, 16, np.int64))
+        self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
+        if np.any(self.count > self.cap):
+            self._room(self.count + np.maximum(self.count // 4, 16))
+            self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
+        done = np.cumsum(self.count + 1)
         total = done[-1] if nb else 0
         self.bounds[:] = n_fluid + np.searchsorted(done, total * np.arange(BLOCKS + 1) / BLOCKS, side="right")
 
-    def __call__(self, n_fluid, p, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, wet_share, face_rho,
-                 imposed):
+    def __call__(self, n_fluid, p, speed, rho0, hydro, velocity_mode, dry_share, wet_share, face_rho, imposed):
         """Every boundary row's density (velocity with velocity_mode > 0), face density, and whether the
         ghost imposed the density (imposed)."""
-        self.compiled[1](n_fluid, self.bounds, self.cells, p.pos, p.vel, p.rho, p.mass, p.h, p.normal, p.depth,
-                         p.kind, p.body, speed, start, offsets, rho0, hydro, velocity_mode, dry_share, wet_share,
+        self.compiled[1](n_fluid, self.bounds, self.first, self.count, self.nbr, p.pos, p.vel, p.rho, p.mass, p.h,
+                         p.normal, p.depth, p.kind, p.body, speed, rho0, hydro, velocity_mode, dry_share, wet_share,
                          face_rho, imposed)
 
 

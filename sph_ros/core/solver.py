@@ -181,7 +181,7 @@ class Solver:
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
         if self.ghost:  # mDBC: the ghost nodes' cells and the share-out of the boundary rows
-            self.ghost.rebuild(self.n_fluid, self.n_active, self.p, self.nl.start, self.grid)
+            self.ghost.rebuild(self.n_fluid, self.n_active, self.p, self.nl.start, self.grid, self.skin)
         sol, g = self.solids, self.grid
         # a particle stays within half the skin of its cell until the next build, and so does a piston:
         # a margin of one cell (> the skin) keeps every particle that can reach a solid
@@ -210,8 +210,8 @@ class Solver:
 
     def _boundary_values(self):
         """mDBC: every boundary particle's density (and velocity, if asked) from its ghost node."""
-        self.ghost(self.n_fluid, self.p, self.speed, self.nl.start, self.grid.offsets, self.setup.rho0,
-                   self.prm.hydro, self.velocity_mode, MDBC_DRY, MDBC_WET, self.face_rho, self.imposed)
+        self.ghost(self.n_fluid, self.p, self.speed, self.setup.rho0, self.prm.hydro, self.velocity_mode, MDBC_DRY,
+                   MDBC_WET, self.face_rho, self.imposed)
 
     def face_pressures(self):
         """mDBC: the pressure (eq. 14) at the face point of every active boundary row (NaN for fluid rows)."""
