@@ -39,6 +39,10 @@ DEFAULT_PEER_PYTHON = "/tmp/pysph-venv/bin/python"
 # (dim, coarse dx, k): fine dx = coarse dx / k. 2D sizes ~23k, 82k, 309k, 477k particles; 3D ~54k, 95k, 412k.
 FULL = [(2, 0.0105, 1), (2, 0.0105, 2), (2, 0.0105, 4), (2, 0.0105, 5), (3, 0.029, 2), (3, 0.023, 2), (3, 0.0195, 3)]
 QUICK = [(2, 0.021, 1), (2, 0.021, 2), (3, 0.04, 2)]
+# the scheme-cost rows' states: 2D 82k, 3D 54k particles (quick: 2D 21k, 3D 13k); in 3D the walls are a larger
+# share of the particles, and mDBC's ghost pass scales with the wetted ones
+COST_FULL = [(2, 0.0105, 2), (3, 0.029, 2)]
+COST_QUICK = [(2, 0.021, 2), (3, 0.04, 2)]
 PARTICLE_STEPS = {2: 1e7, 3: 5e6}  # work per timed window (full run; quick: a tenth)
 PROFILES = ("seed", "modern")  # every case runs under both (physics.profile)
 
@@ -218,7 +222,8 @@ SCHEME_COST = [
                                                "physics.diffusion_variant=fourtakas"]),
     ("Wendland C2 + delta-SPH Fourtakas 0.1 + XSPH 0.5", ["resolution.kernel=wendland_c2",
                                                           "physics.density_diffusion=0.1",
-                                                          "physics.diffusion_variant=fourtakas", "physics.xsph_eps=0.5"]),
+                                                          "physics.diffusion_variant=fourtakas",
+                                                          "physics.xsph_eps=0.5"]),
     ("Wendland C2 + delta-SPH Fourtakas 0.1 + mDBC", ["resolution.kernel=wendland_c2", "physics.density_diffusion=0.1",
                                                       "physics.diffusion_variant=fourtakas", "boundary.method=mdbc"]),
 ]
@@ -243,7 +248,7 @@ def child_scheme_cost(spec, out, quick):
     dim, dx_c, k = spec
     solvers = []
     for label, ov in SCHEME_COST:
-        s = _flowing_solver(dim, dx_c, k, out, overrides=["physics.profile=modern", *ov])
+        s = _flowing_solver(dim, dx_c, k, out, overrides=["physics.profile=modern", *CASE_CFL[dim], *ov])
         for _ in range(10):
             s.step()
         solvers.append((label, s))
@@ -439,9 +444,10 @@ def run_bench(out, quick, peer_python):
             c["bytes_per_particle_step"] = streamed_bytes_per_particle_step(c)
             result["cases"].append(c)
             _print_case(c)
-    cost_spec = (2, QUICK[1][1], 2) if quick else (2, FULL[1][1], 2)
-    print(f"scheme cost at 2D dx = {cost_spec[1] / cost_spec[2]:.5g} ...", flush=True)
-    result["scheme_cost"] = _run_child(["scheme_cost", "--case", json.dumps([*cost_spec, str(out), quick])])
+    result["scheme_cost"] = []
+    for cost_spec in (COST_QUICK if quick else COST_FULL):
+        print(f"scheme cost at {cost_spec[0]}D dx = {cost_spec[1] / cost_spec[2]:.5g} ...", flush=True)
+        result["scheme_cost"].append(_run_child(["scheme_cost", "--case", json.dumps([*cost_spec, str(out), quick])]))
     why_not = _peer_available(peer_python)
     if why_not:
         result["peer"] = {"skipped": why_not}
@@ -515,18 +521,19 @@ def markdown(r):
     for d, s in r["startup"].items():
         cold, warm = s["cold"]["spawn_to_stepping_s"], s["warm"]["spawn_to_stepping_s"]
         lines.append(f"- {d}: cold {cold:.1f} s, warm {warm:.1f} s")
-    sc = r["scheme_cost"]
-    lines += ["", f"What the kernel, delta-SPH, XSPH and mDBC cost (2D dx = {sc['dx']:.4g}, {sc['particles']} "
-                  "particles, the modern profile otherwise (symplectic, h = 1.5 dx), 2 threads; the variants in "
-                  f"turns, {sc['steps_per_window']} steps each, {sc['rounds']} rounds; medians, and the median over "
-                  "the rounds of each variant's step against its base's in the same round):", "",
-              "| variant | ms per rate evaluation | ms per step | per step against the variant without its last option "
-              "(rounds' range) |",
-              "| --- | --- | --- | --- |"]
-    for v in sc["variants"]:
-        lo, hi = v["step_over_base_range"]
-        lines.append(f"| {v['label']} | {1e3 * v['rates_s']:.2f} | {1e3 * v['step_s']:.2f} | "
-                     f"{v['step_over_base'] - 1:+.1%} ({lo - 1:+.0%} to {hi - 1:+.0%}) |")
+    for sc in r["scheme_cost"]:
+        lines += ["", f"What the kernel, delta-SPH, XSPH and mDBC cost ({sc['dim']}D dx = {sc['dx']:.4g}, "
+                      f"{sc['particles']} particles, the modern profile otherwise (symplectic, h = 1.5 dx), 2 threads; "
+                      f"the variants in turns, {sc['steps_per_window']} steps each, {sc['rounds']} rounds; medians, "
+                      "and the median over the rounds of each variant's step against its base's in the same round):",
+                  "",
+                  "| variant | ms per rate evaluation | ms per step | per step against the variant without its last "
+                  "option (rounds' range) |",
+                  "| --- | --- | --- | --- |"]
+        for v in sc["variants"]:
+            lo, hi = v["step_over_base_range"]
+            lines.append(f"| {v['label']} | {1e3 * v['rates_s']:.2f} | {1e3 * v['step_s']:.2f} | "
+                         f"{v['step_over_base'] - 1:+.1%} ({lo - 1:+.0%} to {hi - 1:+.0%}) |")
     lines.append("")
     p = r["peer"]
     if p is None or "skipped" in p:

@@ -10,15 +10,15 @@ fluid around x_g gives the density there and its gradient by a first-order corre
 
 a (d+1) x (d+1) system solved here by Gauss elimination; where it is ill-conditioned (|det| below
 DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard value
-sum m W / sum V W is taken with no gradient, and where the ghost sees almost no fluid the particle
-stays a dynamic (DBC) one, its density floored at rho0 as well. Where its Shepard sum is under the wet
-share (solver.MDBC_WET, 0.7 of a full support: a ghost by the free surface) the face still takes the
-ghost's value, but the particle keeps its dynamic density: imposed there, the extrapolation through the
-deeper water set the wall beside the water's top row to the hydrostatic value while that row, short of
-neighbours above, settled denser, and the two pushed the top particle off each side wall (still water
-at 2.55 % of sqrt(g H), against 0.73 % with the dynamic density, docs/stability.md). (Without the gate, the extrapolation
-from a thin layer over the beach of the stability suite's flume gave boundary densities of 2 rho0 and
-shot fluid particles off at 30-260 m/s.) The boundary particle gets the value extrapolated back to
+sum m W / sum V W is taken with no gradient (without the gate, the extrapolation from a thin layer over
+the beach of the stability suite's flume gave boundary densities of 2 rho0 and shot fluid particles off
+at 30-260 m/s), and where the ghost sees almost no fluid the particle stays a dynamic (DBC) one, its
+density floored at rho0 as well. Where its Shepard sum is under the wet share (solver.MDBC_WET, 0.7 of a
+full support: a ghost by the free surface) the face still takes the ghost's value, but the particle
+keeps its dynamic density: imposed there, the extrapolation through the deeper water set the wall
+beside the water's top row to the hydrostatic value while that row, short of neighbours above, settled
+denser, and the two pushed the top particle off each side wall (still water at 2.55 % of sqrt(g H),
+against 0.73 % with the dynamic density, docs/stability.md). The boundary particle gets the value extrapolated back to
 itself, rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull
 the water: DualSPHysics does the same), and the face the value at the face point x_b + d_b n_b, which
 is what the force on a solid is computed from. Optionally the velocity is extrapolated too: no-slip
@@ -117,7 +117,7 @@ def _compile(kernel, dim):
             i0 = int((g0 - origin[0]) * inv_cell)
             i1 = int((g1 - origin[1]) * inv_cell)
             c0 = i0 * strides[0] + i1 * strides[1]
-            inside = 1 <= i0 <= shape[0] - 2 and 1 <= i1 <= shape[1] - 2  # a whole stencil about the cell
+            inside = 1 <= i0 <= shape[0] - 2 and 1 <= i1 <= shape[1] - 2  # a whole stencil about its cell
             if three:
                 i2 = int((g2 - origin[2]) * inv_cell)
                 c0 += i2 * strides[2]
@@ -139,8 +139,8 @@ def _compile(kernel, dim):
             count[r] = k
 
     @njit(parallel=True, fastmath=True, cache=True)
-    def ghost_values(n_fluid, bounds, first, count, nbr, pos, vel, rho, mass, h, normal, depth, kind, body, speed, rho0, hydro,
-                     velocity_mode, dry_share, wet_share, face_rho, imposed):
+    def ghost_values(n_fluid, bounds, first, count, nbr, pos, vel, rho, mass, h, normal, depth, kind, body, speed, rho0,
+                     hydro, velocity_mode, dry_share, wet_share, face_rho, imposed):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
