@@ -139,11 +139,13 @@ def _reference_rates(s, pos=None, vel=None, rho=None):
     return acc, drho, xsph
 
 
-SCHEMES = [  # (kernel, delta-SPH variant, tensile, XSPH eps, particle masses, gradient): every option of the pair loops
+# (kernel, delta-SPH variant, tensile, XSPH eps, particle masses, gradient): every option of the pair loops
+SCHEMES = [
     ("cubic_spline", None, False, 0.5, "uniform", "kernel"), ("wendland_c2", None, False, 0.5, "uniform", "kernel"),
     ("cubic_spline", "molteni", False, 0.5, "uniform", "kernel"),
     ("cubic_spline", "fourtakas", False, 0.5, "uniform", "kernel"),
-    ("wendland_c2", "fourtakas", True, 0.5, "uniform", "kernel"), ("cubic_spline", None, True, 0.5, "uniform", "kernel"),
+    ("wendland_c2", "fourtakas", True, 0.5, "uniform", "kernel"),
+    ("cubic_spline", None, True, 0.5, "uniform", "kernel"),
     ("wendland_c2", "fourtakas", False, 0.0, "uniform", "kernel"),
     ("wendland_c2", "fourtakas", False, 0.0, "hydrostatic", "kernel"),
     ("cubic_spline", "molteni", True, 0.5, "hydrostatic", "kernel"),
