@@ -26,6 +26,10 @@
   the water's top row through the walls (37 particles past the Yeh & Petroff flume's walls at 3 cm,
   docs/validation.md).
 
+Both take the kernel's own gradient (`resolution.gradient: kernel`): the lattice-exact one takes the
+hydrostatic loads under mDBC to second order but raised the quick wall pressure's noise over 0.3 at
+H/40 (docs/validation.md), so it is the scene's choice.
+
 A field set in the scene (or by an override) wins over its profile.
 """
 from ..core.stepping import acoustic_cfl
