@@ -43,7 +43,7 @@ import numpy as np
 from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
-from .kernel import dshape_of, shape_of
+from .kernel import dshape_over_r, shape_of
 from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
@@ -192,20 +192,14 @@ def _compile(kernel, dim):
                     if three:
                         e2 = pos[j, 2] - g2
                         dist2 += e2 * e2
-                    if dist2 >= reach2:
-                        continue
+                    # branch-free: both shapes are 0 beyond the support, and at r = 0 (a ghost on a
+                    # particle) f'/r is finite for Wendland C2 and 0 for the cubic spline (f'(0) = 0)
                     dist = math.sqrt(dist2)
                     qg = dist * ih
                     mj = mass[j]
                     fw = mj * shape_of(kid, qg)
-                    rj = rho[j]
-                    if dist > 0.0:
-                        inv = 1.0 / (dist * rj)  # one division: 1/rho_j = r inv, 1/r = rho_j inv
-                        vj = dist * inv
-                        fr = mj * dshape_of(kid, qg) * rj * inv
-                    else:
-                        vj = 1.0 / rj
-                        fr = 0.0
+                    vj = 1.0 / rho[j]
+                    fr = mj * dshape_over_r(kid, qg, ih, 1.0 / max(dist, 1e-30))
                     vw = vj * fw
                     vf = vj * fr
                     sw += fw
