@@ -101,7 +101,7 @@ def _compile(kernel, dim):
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, cache=True)
-    def ghost_lists(n_fluid, n_active, pos, normal, depth, start, origin, inv_cell, shape, strides, offsets, reach2,
+    def ghost_lists(n_fluid, n_active, pos, normal, depth, start, origin, inv_cell, shape, strides, runs, reach2,
                     first, cap, nbr, count):
         """count[b - n_fluid]: the fluid particles within sqrt(reach2) of boundary row b's ghost node (0 where
         it lies at the grid's edge: dry), the first cap[b - n_fluid] of them written to nbr from
@@ -124,8 +124,8 @@ def _compile(kernel, dim):
                 inside = inside and 1 <= i2 <= shape[2] - 2
             k = 0
             if inside:
-                for o in offsets:
-                    for j in range(start[c0 + o], start[c0 + o + 1]):
+                for o in runs:  # the 3 cells along the last axis hold one contiguous run of particles
+                    for j in range(start[c0 + o - 1], start[c0 + o + 2]):
                         e0 = pos[j, 0] - g0
                         e1 = pos[j, 1] - g1
                         dist2 = e0 * e0 + e1 * e1
@@ -313,6 +313,14 @@ class GhostPass:
         if self.nbr.shape[0] < cap.sum():
             self.nbr = np.zeros(int(1.25 * cap.sum()) + 1, np.int32)
 
+    @staticmethod
+    def _runs(grid):
+        """The offsets of the 3^(dim-1) cells about a cell in all but the last axis: each, with its
+        neighbours -1 and +1 along the last (stride 1), is one run of cells."""
+        st = grid.strides
+        axes = np.array(np.meshgrid(*[[-1, 0, 1]] * (len(st) - 1), indexing="ij")).reshape(len(st) - 1, -1).T
+        return (axes @ st[:-1]).astype(np.int64)
+
     def rebuild(self, n_fluid, n_active, p, start, grid, skin):
         """After the particles are sorted: each ghost's fluid neighbours within the kernel's reach plus the
         skin (no particle, piston included, moves half the skin before the next rebuild), and the BLOCKS
@@ -326,7 +334,7 @@ class GhostPass:
             self.count = np.zeros(nb, np.int64)
         reach2 = (self.kernel.support * float(p.h[0]) + skin) ** 2
         args = (n_fluid, n_active, p.pos, p.normal, p.depth, start, grid.origin, 1.0 / grid.cell, grid.shape,
-                grid.strides, grid.offsets, reach2)
+                grid.strides, self._runs(grid), reach2)
         if self.cap.shape[0] != nb:
             self._room(np.full(nb, 16, np.int64))
         self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
