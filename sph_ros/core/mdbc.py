@@ -123,6 +123,7 @@ def _compile(kernel, dim):
                 c0 += i2 * strides[2]
                 inside = inside and 1 <= i2 <= shape[2] - 2
             k = 0
+            base, room = first[r], cap[r]
             if inside:
                 for o in runs:  # the 3 cells along the last axis hold one contiguous run of particles
                     for j in range(start[c0 + o - 1], start[c0 + o + 2]):
@@ -132,10 +133,9 @@ def _compile(kernel, dim):
                         if three:
                             e2 = pos[j, 2] - g2
                             dist2 += e2 * e2
-                        if dist2 < reach2:
-                            if k < cap[r]:
-                                nbr[first[r] + k] = j
-                            k += 1
+                        if k < room:  # branch-free compaction (as neighbours._scan): write, count if near
+                            nbr[base + k] = j
+                        k += dist2 < reach2
             count[r] = k
 
     @njit(parallel=True, fastmath=True, cache=True)
