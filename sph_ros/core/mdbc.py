@@ -325,8 +325,8 @@ class GhostPass:
         """After the particles are sorted: each ghost's fluid neighbours within the kernel's reach plus the
         skin (no particle, piston included, moves half the skin before the next rebuild), and the BLOCKS
         runs of rows of about equal work. Each row has room for its count at the last layout plus a
-        quarter (at least 16), so that one scan does; a row that outgrew its room makes a second scan,
-        with every row's room laid out anew."""
+        half (at least 32), so that one scan does (a quarter and 16 re-laid 3 of 9 rebuilds of a flowing 3D
+        dam break); a row that outgrew its room makes a second scan, with every row's room laid out anew."""
         if self.compiled is None:
             self.compiled = _compile(self.kernel, p.dim)
         nb = n_active - n_fluid
@@ -336,10 +336,10 @@ class GhostPass:
         args = (n_fluid, n_active, p.pos, p.normal, p.depth, start, grid.origin, 1.0 / grid.cell, grid.shape,
                 grid.strides, self._runs(grid), reach2)
         if self.cap.shape[0] != nb:
-            self._room(np.full(nb, 16, np.int64))
+            self._room(np.full(nb, 32, np.int64))
         self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
         if np.any(self.count > self.cap):
-            self._room(self.count + np.maximum(self.count // 4, 16))
+            self._room(self.count + np.maximum(self.count // 2, 32))
             self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
         done = np.cumsum(self.count + 1)
         total = done[-1] if nb else 0
