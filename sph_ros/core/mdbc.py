@@ -101,11 +101,11 @@ def _compile(kernel, dim):
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, cache=True)
-    def ghost_lists(n_fluid, n_active, pos, normal, depth, start, origin, inv_cell, shape, strides, runs, reach2,
-                    first, cap, nbr, count):
-        """count[b - n_fluid]: the fluid particles within sqrt(reach2) of boundary row b's ghost node (0 where
-        it lies at the grid's edge: dry), the first cap[b - n_fluid] of them written to nbr from
-        first[b - n_fluid] on."""
+    def ghost_lists(n_fluid, n_active, pos, normal, depth, kind, start, origin, inv_cell, shape, strides, runs,
+                    reach2, reach2_moving, first, cap, nbr, count):
+        """count[b - n_fluid]: the fluid particles within sqrt(reach2) of boundary row b's ghost node (of
+        sqrt(reach2_moving) for a piston's), 0 where it lies at the grid's edge (dry); the first cap[b -
+        n_fluid] of them written to nbr from first[b - n_fluid] on."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
         for b in prange(n_fluid, n_active):
@@ -124,6 +124,7 @@ def _compile(kernel, dim):
                 inside = inside and 1 <= i2 <= shape[2] - 2
             k = 0
             base, room = first[r], cap[r]
+            near2 = reach2_moving if kind[b] == PISTON else reach2
             if inside:
                 for o in runs:  # the 3 cells along the last axis hold one contiguous run of particles
                     for j in range(start[c0 + o - 1], start[c0 + o + 2]):
@@ -135,7 +136,7 @@ def _compile(kernel, dim):
                             dist2 += e2 * e2
                         if k < room:  # branch-free compaction (as neighbours._scan): write, count if near
                             nbr[base + k] = j
-                        k += dist2 < reach2
+                        k += dist2 < near2
             count[r] = k
 
     @njit(parallel=True, fastmath=True, cache=True)
@@ -322,19 +323,22 @@ class GhostPass:
         return (axes @ st[:-1]).astype(np.int64)
 
     def rebuild(self, n_fluid, n_active, p, start, grid, skin):
-        """After the particles are sorted: each ghost's fluid neighbours within the kernel's reach plus the
-        skin (no particle, piston included, moves half the skin before the next rebuild), and the BLOCKS
-        runs of rows of about equal work. Each row has room for its count at the last layout plus a
-        half (at least 32), so that one scan does (a quarter and 16 re-laid 3 of 9 rebuilds of a flowing 3D
-        dam break); a row that outgrew its room makes a second scan, with every row's room laid out anew."""
+        """After the particles are sorted: each ghost's fluid neighbours within the kernel's reach plus half
+        the skin, the whole skin for a piston's (no particle, piston included, moves half the skin before the
+        next rebuild), and the BLOCKS runs of rows of about equal work. Each row has room for its count at
+        the last layout plus a half (at least 32), so that one scan does (a quarter and 16 re-laid 3 of 9
+        rebuilds of a flowing 3D dam break); a row that outgrew its room makes a second scan, with every
+        row's room laid out anew."""
         if self.compiled is None:
             self.compiled = _compile(self.kernel, p.dim)
         nb = n_active - n_fluid
         if self.count.shape[0] != nb:
             self.count = np.zeros(nb, np.int64)
-        reach2 = (self.kernel.support * float(p.h[0]) + skin) ** 2
-        args = (n_fluid, n_active, p.pos, p.normal, p.depth, start, grid.origin, 1.0 / grid.cell, grid.shape,
-                grid.strides, self._runs(grid), reach2)
+        # until the next rebuild a fluid particle moves less than half the skin, and so does a piston's
+        # ghost: a fixed ghost's list needs the reach plus half the skin, a moving one's the whole skin
+        reach = self.kernel.support * float(p.h[0])
+        args = (n_fluid, n_active, p.pos, p.normal, p.depth, p.kind, start, grid.origin, 1.0 / grid.cell,
+                grid.shape, grid.strides, self._runs(grid), (reach + 0.5 * skin) ** 2, (reach + skin) ** 2)
         if self.cap.shape[0] != nb:
             self._room(np.full(nb, 32, np.int64))
         self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
