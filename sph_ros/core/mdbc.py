@@ -29,13 +29,14 @@ The pass is compiled per kernel and dimension (constants of the code, as in the 
 particles share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's
 factors alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
 pair, and one division per pair gives both 1/rho_j and 1/r. With every neighbour rebuild (`rebuild`)
-each ghost gets the list of fluid particles within the kernel's reach plus the skin (nothing moves more
-than half the skin before the next rebuild, so the list holds every neighbour until then; an empty list
-is a dry ghost), and the rows are cut into BLOCKS runs of about equal work (list lengths), which the
-threads share: the boundary rows are sorted by cell, so equal-sized runs left one thread with the wet
-walls and the other with the dry ones. Scanning the ghost's 3^dim cells at every rate evaluation
-instead cost 1.66x DBC's step in a 3D dam break of 10 688 particles (1.41x with the lists) and 1.51x at
-51 104 (1.22x), docs/performance.md.
+each ghost gets the list of fluid particles within the kernel's reach plus half the skin (plus the skin
+for a piston's: nothing moves more than half the skin before the next rebuild, so the list holds every
+neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of about equal
+work (list lengths), which the threads share: the boundary rows are sorted by cell, so equal-sized runs
+left one thread with the wet walls and the other with the dry ones. The lists are built branch-free, and
+the values' loop over them is branch-free too, which LLVM vectorises. Scanning the ghost's 3^dim cells at
+every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles, against
+1.28x now, and 1.51x at 51 104, against 1.17x (docs/performance.md).
 """
 import math
 
