@@ -45,6 +45,7 @@ from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
 from .kernel import dshape_over_r, shape_of
+from .neighbours import cell_of
 from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
@@ -115,14 +116,10 @@ def _compile(kernel, dim):
             g0 = pos[b, 0] + twice * normal[b, 0]
             g1 = pos[b, 1] + twice * normal[b, 1]
             g2 = pos[b, -1] + twice * normal[b, -1]
-            i0 = int((g0 - origin[0]) * inv_cell)
-            i1 = int((g1 - origin[1]) * inv_cell)
-            c0 = i0 * strides[0] + i1 * strides[1]
-            inside = 1 <= i0 <= shape[0] - 2 and 1 <= i1 <= shape[1] - 2  # a whole stencil about its cell
-            if three:
-                i2 = int((g2 - origin[2]) * inv_cell)
-                c0 += i2 * strides[2]
-                inside = inside and 1 <= i2 <= shape[2] - 2
+            if three:  # a tuple, not an array: no allocation per row
+                c0, inside = cell_of((g0, g1, g2), origin, inv_cell, shape, strides)
+            else:
+                c0, inside = cell_of((g0, g1), origin, inv_cell, shape, strides)
             k = 0
             base, room = first[r], cap[r]
             near2 = reach2_moving if kind[b] == PISTON else reach2
@@ -306,6 +303,7 @@ class GhostPass:
         self.first = np.zeros(0, np.int64)  # ... from here on
         self.nbr = np.zeros(0, np.int32)
         self.bounds = np.zeros(BLOCKS + 1, np.int64)  # block k: boundary rows bounds[k]:bounds[k + 1]
+        self.runs = None  # the grid's runs of cells (_runs), with the first rebuild
         self.compiled = None
 
     def _room(self, cap):
@@ -332,6 +330,7 @@ class GhostPass:
         row's room laid out anew."""
         if self.compiled is None:
             self.compiled = _compile(self.kernel, p.dim)
+            self.runs = self._runs(grid)
         nb = n_active - n_fluid
         if self.count.shape[0] != nb:
             self.count = np.zeros(nb, np.int64)
@@ -339,7 +338,7 @@ class GhostPass:
         # ghost: a fixed ghost's list needs the reach plus half the skin, a moving one's the whole skin
         reach = self.kernel.support * float(p.h[0])
         args = (n_fluid, n_active, p.pos, p.normal, p.depth, p.kind, start, grid.origin, 1.0 / grid.cell,
-                grid.shape, grid.strides, self._runs(grid), (reach + 0.5 * skin) ** 2, (reach + skin) ** 2)
+                grid.shape, grid.strides, self.runs, (reach + 0.5 * skin) ** 2, (reach + skin) ** 2)
         if self.cap.shape[0] != nb:
             self._room(np.full(nb, 32, np.int64))
         self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
