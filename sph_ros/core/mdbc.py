@@ -8,35 +8,35 @@ fluid around x_g gives the density there and its gradient by a first-order corre
     [sum V W,        sum V (x_j - x_g)^T W      ] [rho_g     ]   [sum m W   ]
     [sum V grad W,   sum V grad W (x_j - x_g)^T ] [grad rho_g] = [sum m grad W]      (V = m/rho),
 
-a (d+1) x (d+1) system solved here by Gauss elimination; where it is ill-conditioned (|det| below
-DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard value
-sum m W / sum V W is taken with no gradient (without the gate, the extrapolation from a thin layer over
-the beach of the stability suite's flume gave boundary densities of 2 rho0 and shot fluid particles off
-at 30-260 m/s), and where the ghost sees almost no fluid the particle stays a dynamic (DBC) one, its
-density floored at rho0 as well. Where its Shepard sum is under the wet share (solver.MDBC_WET, 0.7 of a
-full support: a ghost by the free surface) the face still takes the ghost's value, but the particle
-keeps its dynamic density: imposed there, the extrapolation through the deeper water set the wall
-beside the water's top row to the hydrostatic value while that row, short of neighbours above, settled
-denser, and the two pushed the top particle off each side wall (still water at 2.55 % of sqrt(g H),
-against 0.73 % with the dynamic density, docs/stability.md). The boundary particle gets the value extrapolated back to
-itself, rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull
-the water: DualSPHysics does the same), and the face the value at the face point x_b + d_b n_b, which
-is what the force on a solid is computed from. Optionally the velocity is extrapolated too: no-slip
-v_b = 2 v_wall - v_g, free-slip v_b = v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion
-in v_wall.
+a (d+1) x (d+1) system solved in closed form (the Schur complement on its symmetric gradient block,
+branch-free: the pass 10 % faster than by Gauss elimination on a 3D dam break); where it is ill-conditioned
+(|det| below DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard
+value sum m W / sum V W is taken with no gradient (without the gate, the extrapolation from a thin layer
+over the beach of the stability suite's flume gave boundary densities of 2 rho0 and shot fluid particles off
+at 30-260 m/s), and where the ghost sees almost no fluid the particle stays a dynamic (DBC) one, its density
+floored at rho0 as well. Where its Shepard sum is under the wet share (solver.MDBC_WET, 0.7 of a full
+support: a ghost by the free surface) the face still takes the ghost's value, but the particle keeps its
+dynamic density: imposed there, the extrapolation through the deeper water set the wall beside the water's
+top row to the hydrostatic value while that row, short of neighbours above, settled denser, and the two
+pushed the top particle off each side wall (still water at 2.55 % of sqrt(g H), against 0.73 % with the
+dynamic density, docs/stability.md). The boundary particle gets the value extrapolated back to itself, rho_b
+= rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull the water: DualSPHysics
+does the same), and the face the value at the face point x_b + d_b n_b, which is what the force on a solid
+is computed from. Optionally the velocity is extrapolated too: no-slip v_b = 2 v_wall - v_g, free-slip v_b =
+v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion in v_wall.
 
-The pass is compiled per kernel and dimension (constants of the code, as in the pair loops). Fluid
-particles share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's
-factors alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
-pair, and one division per pair gives both 1/rho_j and 1/r. With every neighbour rebuild (`rebuild`)
-each ghost gets the list of fluid particles within the kernel's reach plus half the skin (plus the skin
-for a piston's: nothing moves more than half the skin before the next rebuild, so the list holds every
-neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of about equal
-work (list lengths), which the threads share: the boundary rows are sorted by cell, so equal-sized runs
-left one thread with the wet walls and the other with the dry ones. The lists are built branch-free, and
-the values' loop over them is branch-free too, which LLVM vectorises. Scanning the ghost's 3^dim cells at
-every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles, against
-1.28x now, and 1.51x at 51 104, against 1.17x (docs/performance.md).
+The pass is compiled per kernel and dimension (constants of the code, as in the pair loops). Fluid particles
+share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's factors alpha_D
+h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per pair, and a pair
+costs one division, for 1/rho_j (two with the cubic spline, whose f'/r needs 1/r). With every neighbour
+rebuild (`rebuild`) each ghost gets the list of fluid particles within the kernel's reach plus half the skin
+(plus the skin for a piston's: nothing moves more than half the skin before the next rebuild, so the list
+holds every neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of
+about equal work (list lengths), which the threads share: the boundary rows are sorted by cell, so
+equal-sized runs left one thread with the wet walls and the other with the dry ones. The lists are built
+branch-free, and the values' loop over them is branch-free too, which LLVM vectorises. Scanning the ghost's
+3^dim cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688
+particles, against 1.28x now, and 1.51x at 51 104, against 1.17x (docs/performance.md).
 """
 import math
 
@@ -55,41 +55,29 @@ _CACHE = {}
 
 
 @njit(cache=True, inline="always")
-def _solve(a, b, n):
-    """Solve a x = b in place (b gets x) for the leading n x n block by Gauss elimination with partial
-    pivoting; returns det(a), 0.0 when a pivot is below 1e-12 of the largest diagonal entry (then b is
-    left unsolved)."""
-    scale = 0.0
-    for i in range(n):
-        scale = max(scale, abs(a[i, i]))
-    if scale == 0.0:
-        return 0.0
-    det = 1.0
-    for c in range(n):
-        p = c
-        for r in range(c + 1, n):
-            if abs(a[r, c]) > abs(a[p, c]):
-                p = r
-        if abs(a[p, c]) < 1e-12 * scale:
-            return 0.0
-        if p != c:
-            det = -det
-            for k in range(n):
-                a[c, k], a[p, k] = a[p, k], a[c, k]
-            b[c], b[p] = b[p], b[c]
-        det *= a[c, c]
-        for r in range(c + 1, n):
-            f = a[r, c] / a[c, c]
-            for k in range(c, n):
-                a[r, k] -= f * a[c, k]
-            b[r] -= f * b[c]
-    for c in range(n - 1, -1, -1):
-        s = b[c]
-        for k in range(c + 1, n):
-            s -= a[c, k] * b[k]
-        b[c] = s / a[c, c]
-    return det
-
+def _corrected(three, a, sa, sb, sc, ta, tb, tc, r0, ra, rb, rc, ma, mb, mc, md, me, mf):
+    """Solve the ghost's first-order system [a, s^T; t, M] [rho; g] = [r0; r] (M the symmetric gradient
+    moments ma mb mc / md me / mf, the third row and column unused in 2D) by the Schur complement on M,
+    with adj(M) in closed form, branch-free: (det of the whole system, rho, g0, g1, g2); rho and g are
+    meaningless where the det or det(M) vanishes (the caller gates on det)."""
+    if three:  # adj(M) y = adj(M) t, z = adj(M) r
+        c00 = md * mf - me * me
+        c01 = mc * me - mb * mf
+        c02 = mb * me - mc * md
+        c11 = ma * mf - mc * mc
+        c12 = mb * mc - ma * me
+        c22 = ma * md - mb * mb
+        detm = ma * c00 + mb * c01 + mc * c02
+        y0, y1, y2 = c00 * ta + c01 * tb + c02 * tc, c01 * ta + c11 * tb + c12 * tc, c02 * ta + c12 * tb + c22 * tc
+        z0, z1, z2 = c00 * ra + c01 * rb + c02 * rc, c01 * ra + c11 * rb + c12 * rc, c02 * ra + c12 * rb + c22 * rc
+    else:
+        detm = ma * md - mb * mb
+        y0, y1, y2 = md * ta - mb * tb, ma * tb - mb * ta, 0.0
+        z0, z1, z2 = md * ra - mb * rb, ma * rb - mb * ra, 0.0
+    det = detm * a - (sa * y0 + sb * y1 + sc * y2)  # det [a, s^T; t, M] = det(M) (a - s^T M^-1 t)
+    rho = (detm * r0 - (sa * z0 + sb * z1 + sc * z2)) / det if det != 0.0 else 0.0
+    im = 1.0 / detm if detm != 0.0 else 0.0
+    return det * (detm != 0.0), rho, im * (z0 - y0 * rho), im * (z1 - y1 * rho), im * (z2 - y2 * rho)
 
 
 def _compile(kernel, dim):
@@ -99,7 +87,6 @@ def _compile(kernel, dim):
         return _CACHE[key]
     kid, norm, support = kernel.kid, kernel.norm(dim), kernel.support
     three = dim == 3
-    nd = dim + 1
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, cache=True)
@@ -156,8 +143,6 @@ def _compile(kernel, dim):
         cg = cw * ih  # grad_g W_gj = -cg f'(q) (x_j - x_g) / r
         reach2 = (support * h[0]) ** 2
         for blk in prange(bounds.shape[0] - 1):
-            mat = np.empty((nd, nd))
-            rhs = np.empty(nd)
             for i in range(bounds[blk], bounds[blk + 1]):
                 ux = speed[body[i]] if kind[i] == PISTON else 0.0  # the wall's velocity (along x)
                 k0 = first[i - n_fluid]
@@ -232,32 +217,16 @@ def _compile(kernel, dim):
                         vel[i, 0] = ux
                     continue
                 rg = sw / svw  # Shepard: sum m W / sum V W
-                mat[0, 0] = cw * svw
-                mat[0, 1] = cw * s0
-                mat[0, 2] = cw * s1
-                mat[1, 0] = -cg * t0
-                mat[2, 0] = -cg * t1
-                mat[1, 1] = -cg * m00
-                mat[1, 2] = mat[2, 1] = -cg * m01
-                mat[2, 2] = -cg * m11
-                rhs[0] = cw * sw
-                rhs[1] = -cg * u0
-                rhs[2] = -cg * u1
-                if three:
-                    mat[0, 3] = cw * s2
-                    mat[3, 0] = -cg * t2
-                    mat[1, 3] = mat[3, 1] = -cg * m02
-                    mat[2, 3] = mat[3, 2] = -cg * m12
-                    mat[3, 3] = -cg * m22
-                    rhs[3] = -cg * u2
-                back = 0.0  # (x_b - x_g) . grad rho = -2 d_b n . grad rho
-                # first-order correction where the moment matrix A_g = m mat is well conditioned, |det A_g|
-                # >= DET_LIMIT, else the Shepard value (English et al. 2022; DualSPHysics' determlimit)
-                if abs(_solve(mat, rhs, nd)) >= DET_LIMIT:
-                    rg = rhs[0]
-                    back = -twice * (n0 * rhs[1] + n1 * rhs[2])
-                    if three:
-                        back -= twice * n2 * rhs[3]
+                # the moment system A_g (rho_g, grad rho_g) = b_g of the module docstring, m (A_g, b_g) in
+                # the kernel's own units (cw for row 0, -cg for the gradient rows)
+                det, rc, gx, gy, gz = _corrected(three, cw * svw, cw * s0, cw * s1, cw * s2, -cg * t0, -cg * t1,
+                                                 -cg * t2, cw * sw, -cg * u0, -cg * u1, -cg * u2, -cg * m00,
+                                                 -cg * m01, -cg * m02, -cg * m11, -cg * m12, -cg * m22)
+                # first-order correction where the moment matrix is well conditioned, |det A_g| >= DET_LIMIT,
+                # else the Shepard value (English et al. 2022; DualSPHysics' determlimit)
+                if abs(det) >= DET_LIMIT:
+                    rg = rc
+                    back = -twice * (n0 * gx + n1 * gy + (n2 * gz if three else 0.0))  # (x_b - x_g) . grad rho
                 else:
                     # the Shepard value stands at the water's centroid about the ghost, offset c = sum V W e /
                     # sum V W: carried to the ghost, and on to the particle, by the hydrostatic gradient
