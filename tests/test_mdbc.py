@@ -89,6 +89,30 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
     np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)
 
 
+@pytest.mark.parametrize("scene", [TANK, TANK_3D])
+def test_ghost_lists_hold_exactly_the_fluid_within_reach(scene):
+    """Right after a rebuild each ghost's list is the set of fluid particles within the kernel's reach
+    plus half the skin of its node, by brute force over every fluid particle (the scan skips the cells and
+    the slices of cells out of reach), and the sort keeps each cell's particles in slice order."""
+    s = Solver(build_setup(load_scene(scene)))
+    for _ in range(30):
+        s.step()
+    s._rebuild()
+    p, nf, na, g, nl = s.p, s.n_fluid, s.n_active, s.ghost, s.nl
+    near = s.kernel.support * p.h[0] + 0.5 * s.skin
+    ghosts = p.pos[nf:na] + 2.0 * p.depth[nf:na, None] * p.normal[nf:na]
+    for r, x in enumerate(ghosts):
+        d2 = ((p.pos[:nf] - x) ** 2).sum(axis=1)
+        listed = g.nbr[g.first[r]:g.first[r] + g.count[r]]
+        assert len(set(listed.tolist())) == len(listed)
+        np.testing.assert_array_equal(np.sort(listed), np.nonzero(d2 < near ** 2)[0])
+    assert (g.count > 0).sum() > 20 and (g.count == 0).sum() > 20
+    z = (p.pos[:nf, -1] - nl.grid.origin[-1]) / nl.grid.cell
+    within = np.clip(np.floor(z * nl.zbins) - nl.zbins * np.clip(np.floor(z), 1, None), 0, nl.zbins - 1)
+    keys = nl.keys[:nf] * nl.zbins + within
+    assert np.all(np.diff(keys) >= 0)
+
+
 FULL_TANK = {**TANK, "fluid": [{"min": [0, 0], "max": [0.8, 0.3]}]}  # H = 0.3 m over the whole floor
 
 

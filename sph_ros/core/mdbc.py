@@ -34,9 +34,13 @@ rebuild (`rebuild`) each ghost gets the list of fluid particles within the kerne
 holds every neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of
 about equal work (list lengths), which the threads share: the boundary rows are sorted by cell, so
 equal-sized runs left one thread with the wet walls and the other with the dry ones. The lists are built
-branch-free, and the values' loop over them is branch-free too, which LLVM vectorises. Scanning the ghost's
-3^dim cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688
-particles, against 1.28x now, and 1.51x at 51 104, against 1.17x (docs/performance.md).
+branch-free, in the same blocks (the last rebuild's); a ghost in a cell with no fluid in the 3^dim cells
+about it is dry without a scan, and each column of 3 cells about a wet one is scanned only over the slices
+of its cells (ZBINS a cell along the last axis, sorted so by the NeighbourList) within the reach left at the
+column's distance across: a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. The values' loop
+over them is branch-free too, which LLVM vectorises. Scanning the ghost's 3^dim cells at every rate
+evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles and 1.51x at 51 104
+(docs/performance.md).
 """
 import math
 
@@ -45,11 +49,12 @@ from numba import njit, prange
 
 from .digest import SOURCES_DIGEST
 from .kernel import dshape_over_r, shape_of
-from .neighbours import cell_of
+from .neighbours import ONE, TWO, cell_of, rows_flat
 from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
 DET_LIMIT = 1e-3  # |det| of the ghost's moment matrix below which its Shepard value is taken (DualSPHysics' default)
+ZBINS = 4  # slices of a cell along the last axis the ghosts' scans skip out of reach (NeighbourList zbins)
 BLOCKS = 64  # runs of boundary rows of about equal work, shared between the threads
 _CACHE = {}
 
@@ -90,39 +95,68 @@ def _compile(kernel, dim):
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, cache=True)
-    def ghost_lists(n_fluid, n_active, pos, normal, depth, kind, start, origin, inv_cell, shape, strides, runs,
-                    reach2, reach2_moving, first, cap, nbr, count):
+    def ghost_lists(n_fluid, bounds, pos, normal, depth, kind, zstart, zbins, origin, cell, shape, strides, runs,
+                    sides, wet, reach2, reach2_moving, first, cap, nbr, count):
         """count[b - n_fluid]: the fluid particles within sqrt(reach2) of boundary row b's ghost node (of
-        sqrt(reach2_moving) for a piston's), 0 where it lies at the grid's edge (dry); the first cap[b -
-        n_fluid] of them written to nbr from first[b - n_fluid] on."""
+        sqrt(reach2_moving) for a piston's), 0 where it lies at the grid's edge or in a cell with no fluid in
+        the 3^dim cells about it (wet[cell] 0: dry); the first cap[b -
+        n_fluid] of them written to nbr from first[b - n_fluid] on. Each of the 3^(dim-1) columns of 3 cells
+        about the ghost (runs, their sides -1 / 0 / +1 across in sides) is scanned over the slices along
+        the last axis (zstart, zbins a cell) within the reach left at the column's distance across."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
-        for b in prange(n_fluid, n_active):
-            r = b - n_fluid
-            twice = 2.0 * depth[b]
-            g0 = pos[b, 0] + twice * normal[b, 0]
-            g1 = pos[b, 1] + twice * normal[b, 1]
-            g2 = pos[b, -1] + twice * normal[b, -1]
-            if three:  # a tuple, not an array: no allocation per row
-                c0, inside = cell_of((g0, g1, g2), origin, inv_cell, shape, strides)
-            else:
-                c0, inside = cell_of((g0, g1), origin, inv_cell, shape, strides)
-            k = 0
-            base, room = first[r], cap[r]
-            near2 = reach2_moving if kind[b] == PISTON else reach2
-            if inside:
-                for o in runs:  # the 3 cells along the last axis hold one contiguous run of particles
-                    for j in range(start[c0 + o - 1], start[c0 + o + 2]):
-                        e0 = pos[j, 0] - g0
-                        e1 = pos[j, 1] - g1
-                        dist2 = e0 * e0 + e1 * e1
+        last = dim - 1
+        x = rows_flat(pos)
+        inv_cell = 1.0 / cell
+        inv_fine = inv_cell * zbins  # as neighbours.fine_keys: the slice of z is int((z - origin) * inv_fine)
+        for blk in prange(bounds.shape[0] - 1):
+            for b in range(bounds[blk], bounds[blk + 1]):
+                r = b - n_fluid
+                twice = 2.0 * depth[b]
+                g0 = pos[b, 0] + twice * normal[b, 0]
+                g1 = pos[b, 1] + twice * normal[b, 1]
+                g2 = pos[b, -1] + twice * normal[b, -1]
+                if three:  # a tuple, not an array: no allocation per row
+                    c0, inside = cell_of((g0, g1, g2), origin, inv_cell, shape, strides)
+                else:
+                    c0, inside = cell_of((g0, g1), origin, inv_cell, shape, strides)
+                k = 0
+                base, room = first[r], cap[r]
+                near2 = reach2_moving if kind[b] == PISTON else reach2
+                if inside and wet[c0]:
+                    gz = g2 if three else g1
+                    iz = int((gz - origin[last]) * inv_cell)
+                    a0 = int((g0 - origin[0]) * inv_cell)  # the ghost's cell across (x; and y in 3D)
+                    a1 = int((g1 - origin[1]) * inv_cell)
+                    lo_s, hi_s = (iz - 1) * zbins, (iz + 2) * zbins - 1  # the column's slices
+                    for o in range(runs.shape[0]):
+                        # the squared distance across from the ghost to the column
+                        lo = origin[0] + (a0 + sides[o, 0]) * cell
+                        gap = max(lo - g0, g0 - lo - cell, 0.0)
+                        across2 = gap * gap
                         if three:
-                            e2 = pos[j, 2] - g2
-                            dist2 += e2 * e2
-                        if k < room:  # branch-free compaction (as neighbours._scan): write, count if near
-                            nbr[base + k] = j
-                        k += dist2 < near2
-            count[r] = k
+                            lo = origin[1] + (a1 + sides[o, 1]) * cell
+                            gap = max(lo - g1, g1 - lo - cell, 0.0)
+                            across2 += gap * gap
+                        if across2 >= near2:
+                            continue
+                        w = math.sqrt(near2 - across2) * (1.0 + 1e-9)  # the sliver: a slice clipped into its cell
+                        s0 = max(int((gz - w - origin[last]) * inv_fine), lo_s)
+                        s1 = min(int((gz + w - origin[last]) * inv_fine), hi_s)
+                        col = (c0 + runs[o] - iz) * zbins  # the column's slice 0
+                        for jj in range(zstart[col + s0], zstart[col + s1 + 1]):
+                            j = np.uint64(jj)
+                            q = np.uint64(dim) * j
+                            e0 = x[q] - g0
+                            e1 = x[q + ONE] - g1
+                            dist2 = e0 * e0 + e1 * e1
+                            if three:
+                                e2 = x[q + TWO] - g2
+                                dist2 += e2 * e2
+                            if k < room:  # branch-free compaction (as neighbours._scan): write, count if near
+                                nbr[base + k] = jj
+                            k += dist2 < near2
+                count[r] = k
 
     @njit(parallel=True, fastmath=True, cache=True)
     def ghost_values(n_fluid, bounds, first, count, nbr, pos, vel, rho, mass, h, normal, depth, kind, body, speed, rho0,
@@ -272,7 +306,7 @@ class GhostPass:
         self.first = np.zeros(0, np.int64)  # ... from here on
         self.nbr = np.zeros(0, np.int32)
         self.bounds = np.zeros(BLOCKS + 1, np.int64)  # block k: boundary rows bounds[k]:bounds[k + 1]
-        self.runs = None  # the grid's runs of cells (_runs), with the first rebuild
+        self.runs = self.sides = None  # the grid's columns of cells (_runs), with the first rebuild
         self.compiled = None
 
     def _room(self, cap):
@@ -284,14 +318,30 @@ class GhostPass:
 
     @staticmethod
     def _runs(grid):
-        """The offsets of the 3^(dim-1) cells about a cell in all but the last axis: each, with its
-        neighbours -1 and +1 along the last (stride 1), is one run of cells."""
+        """The columns of cells about a cell along the last axis: (the offset of each one's cell level with
+        it, its sides -1 / 0 / +1 in the other axes)."""
         st = grid.strides
-        axes = np.array(np.meshgrid(*[[-1, 0, 1]] * (len(st) - 1), indexing="ij")).reshape(len(st) - 1, -1).T
-        return (axes @ st[:-1]).astype(np.int64)
+        sides = np.array(np.meshgrid(*[[-1, 0, 1]] * (len(st) - 1), indexing="ij")).reshape(len(st) - 1, -1).T
+        return (sides @ st[:-1]).astype(np.int64), np.ascontiguousarray(sides, dtype=np.int64)
 
-    def rebuild(self, n_fluid, n_active, p, start, grid, skin):
-        """After the particles are sorted: each ghost's fluid neighbours within the kernel's reach plus half
+    @staticmethod
+    def _wet_cells(nl):
+        """Per cell of nl's grid: 1 where one of the 3^dim cells about it holds a fluid particle (the fluid
+        block's cells dilated by one cell along each axis; the grid's padding keeps the shifts inside)."""
+        g = nl.grid
+        wet = (np.diff(nl.start[:g.ncells + 1]) > 0).reshape(tuple(g.shape))
+        for axis in range(wet.ndim):
+            grown = wet.copy()
+            lo = [slice(None)] * wet.ndim
+            hi = [slice(None)] * wet.ndim
+            lo[axis], hi[axis] = slice(None, -1), slice(1, None)
+            grown[tuple(lo)] |= wet[tuple(hi)]
+            grown[tuple(hi)] |= wet[tuple(lo)]
+            wet = grown
+        return wet.reshape(-1).view(np.uint8)
+
+    def rebuild(self, n_fluid, n_active, p, nl, skin):
+        """After the particles are sorted (by the NeighbourList nl, with ZBINS slices a cell): each ghost's fluid neighbours within the kernel's reach plus half
         the skin, the whole skin for a piston's (no particle, piston included, moves half the skin before the
         next rebuild), and the BLOCKS runs of rows of about equal work. Each row has room for its count at
         the last layout plus a half (at least 32), so that one scan does (a quarter and 16 re-laid 3 of 9
@@ -299,15 +349,20 @@ class GhostPass:
         row's room laid out anew."""
         if self.compiled is None:
             self.compiled = _compile(self.kernel, p.dim)
-            self.runs = self._runs(grid)
+            self.runs, self.sides = self._runs(nl.grid)
         nb = n_active - n_fluid
-        if self.count.shape[0] != nb:
+        if self.count.shape[0] != nb:  # the work of each row is not known yet: equal shares
             self.count = np.zeros(nb, np.int64)
+            self.bounds[:] = n_fluid + (nb * np.arange(BLOCKS + 1)) // BLOCKS
+        else:  # the last rebuild's shares of work, for the rows' scans too (fluid rows may have gone since)
+            self.bounds += n_fluid - self.bounds[0]
         # until the next rebuild a fluid particle moves less than half the skin, and so does a piston's
         # ghost: a fixed ghost's list needs the reach plus half the skin, a moving one's the whole skin
         reach = self.kernel.support * float(p.h[0])
-        args = (n_fluid, n_active, p.pos, p.normal, p.depth, p.kind, start, grid.origin, 1.0 / grid.cell,
-                grid.shape, grid.strides, self.runs, (reach + 0.5 * skin) ** 2, (reach + skin) ** 2)
+        g = nl.grid
+        args = (n_fluid, self.bounds, p.pos, p.normal, p.depth, p.kind, nl.zstart, nl.zbins, g.origin, g.cell,
+                g.shape, g.strides, self.runs, self.sides, self._wet_cells(nl), (reach + 0.5 * skin) ** 2,
+                (reach + skin) ** 2)
         if self.cap.shape[0] != nb:
             self._room(np.full(nb, 32, np.int64))
         self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)

@@ -1,15 +1,15 @@
 """Cell-linked list by counting sort and a half Verlet neighbour list with a skin; O(N) per build.
 
-Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that
-each block is contiguous and neighbours sit close in memory. The neighbour list (CSR, int32) holds
-every pair closer than the kernel's support radius (support x h_ij) + skin once: fluid row i lists its
-fluid neighbours j > i (its own cell after i, then the forward half of the cell stencil), up to
-split[i], then all its boundary neighbours;
-boundary rows list nothing (every pair involving water is held by its fluid row). The pair loops add
-each pair's contribution to both particles. The list stays valid while no particle has moved half the
-skin since the build (the solver checks after every position update). Row i runs from ptr[i] to
-ptr[i+1] - 1 (one spare slot per row lets the fill write every candidate and advance only on a hit,
-without a branch).
+Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that each
+block is contiguous and neighbours sit close in memory; with zbins > 1 (mDBC's ghost scans) each cell's
+particles are ordered by their slice of it along the last axis too. The neighbour list (CSR, int32)
+holds every pair closer than the kernel's support radius (support x h_ij) + skin once: fluid row i lists
+its fluid neighbours j > i (its own cell after i, then the forward half of the cell stencil), up to
+split[i], then all its boundary neighbours; boundary rows list nothing (every pair involving water is
+held by its fluid row). The pair loops add each pair's contribution to both particles. The list stays
+valid while no particle has moved half the skin since the build (the solver checks after every position
+update). Row i runs from ptr[i] to ptr[i+1] - 1 (one spare slot per row lets the fill write every
+candidate and advance only on a hit, without a branch).
 
 Tiles make the pair loops' writes to j race-free without atomics or per-thread buffers: the cells
 are grouped into tiles of 2 x 2 cells in the two slowest axes of the cell index (x and z in 2D, x and
@@ -78,6 +78,20 @@ def cell_keys(pos, kind, origin, inv_cell, shape, strides, ncells, keys):
             ic = min(max(ic, 1), shape[d] - 2)
             c += ic * strides[d]
         keys[i] = c if kind[i] == 0 else ncells + c
+
+
+@njit(parallel=True, cache=True)
+def fine_keys(pos, keys, origin, inv_cell, shape, zbins, fine):
+    """The sort key of every particle with its cell cut into zbins slices along the last axis: keys[i] *
+    zbins + the slice of pos[i] there. Along the whole axis a particle's slice is int((z - origin) * inv_cell
+    * zbins), monotone in z, clipped into its cell (a removed particle's slice is any of its bin's)."""
+    last = pos.shape[1] - 1
+    inv_fine = inv_cell * zbins
+    for i in prange(pos.shape[0]):
+        u = pos[i, last] - origin[last]
+        ic = min(max(int(u * inv_cell), 1), shape[last] - 2)
+        sub = min(max(int(u * inv_fine) - ic * zbins, 0), zbins - 1)
+        fine[i] = keys[i] * zbins + sub
 
 
 @njit(cache=True)
@@ -204,14 +218,20 @@ class NeighbourList:
     stays int64: those loops are compiled with fastmath, whose code, and so the rounding of the sums, may
     depend on the index types."""
 
-    def __init__(self, grid, support, skin, n, wide_start=True):
+    def __init__(self, grid, support, skin, n, wide_start=True, zbins=1):
         self.grid = grid
+        self.zbins = zbins
         self.support = float(support)  # the kernel's support radius in units of h
         self.skin = float(skin)
         idx = np.int32 if max(n, 2 * grid.ncells + 2) < 2 ** 31 - 1 else np.int64
         self.keys = np.empty(n, dtype=idx)
         self.start = np.empty(2 * grid.ncells + 2, dtype=np.int64 if wide_start else idx)
         self.perm = np.empty(n, dtype=idx)
+        # with zbins > 1 each cell's particles are sorted by their slice of it along the last axis too, and
+        # zstart[(cell) * zbins + k] is the first of slice k: lets a scan skip the slices out of its reach
+        bins = (2 * grid.ncells + 1) * zbins + 1
+        self.zkeys = np.empty(n, dtype=np.int32 if bins < 2 ** 31 - 1 else np.int64) if zbins > 1 else None
+        self.zstart = np.empty(bins, dtype=np.int64) if zbins > 1 else None
         self.ptr = np.zeros(n + 1, dtype=np.int64)
         self.split = np.zeros(n, dtype=np.int64)
         self.forward = grid.offsets[grid.offsets > 0]
@@ -237,7 +257,12 @@ class NeighbourList:
         The positions at the last build (pos_built) serve as the reorder's scratch: build refreshes them."""
         g = self.grid
         cell_keys(parts.pos, parts.kind, g.origin, 1.0 / g.cell, g.shape, g.strides, g.ncells, self.keys)
-        counting_sort(self.keys, self.start, self.perm)
+        if self.zbins > 1:
+            fine_keys(parts.pos, self.keys, g.origin, 1.0 / g.cell, g.shape, self.zbins, self.zkeys)
+            counting_sort(self.zkeys, self.zstart, self.perm)
+            self.start[:] = self.zstart[::self.zbins]
+        else:
+            counting_sort(self.keys, self.start, self.perm)
         if self.pos_built is None:
             self.pos_built = np.empty_like(parts.pos)
         arrays = [getattr(parts, f) for f in parts.FIELDS] + list(extra) + [self.keys]

@@ -131,7 +131,8 @@ class Solver:
         for f, a in self.initial.items():
             getattr(self.p, f)[...] = getattr(self.p, a) if isinstance(a, str) else a
         n, dim = self.p.n, self.dim
-        self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n, wide_start=self.ghost is not None)
+        self.nl = NeighbourList(self.grid, self.kernel.support, self.skin, n, wide_start=self.ghost is not None,
+                                zbins=mdbc.ZBINS if self.ghost else 1)
         self.acc = np.zeros((n, dim))
         # the position velocity V (eq. 16); without XSPH it is the velocity itself, not a copy (the pair
         # loops then do not write it, and the position updates read it before they write the velocity)
@@ -181,7 +182,7 @@ class Solver:
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
         if self.ghost:  # mDBC: the ghost nodes' cells and the share-out of the boundary rows
-            self.ghost.rebuild(self.n_fluid, self.n_active, self.p, self.nl.start, self.grid, self.skin)
+            self.ghost.rebuild(self.n_fluid, self.n_active, self.p, self.nl, self.skin)
         sol, g = self.solids, self.grid
         # a particle stays within half the skin of its cell until the next build, and so does a piston:
         # a margin of one cell (> the skin) keeps every particle that can reach a solid
