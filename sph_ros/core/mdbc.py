@@ -99,10 +99,10 @@ def _compile(kernel, dim):
                     sides, wet, reach2, reach2_moving, first, cap, nbr, count):
         """count[b - n_fluid]: the fluid particles within sqrt(reach2) of boundary row b's ghost node (of
         sqrt(reach2_moving) for a piston's), 0 where it lies at the grid's edge or in a cell with no fluid in
-        the 3^dim cells about it (wet[cell] 0: dry); the first cap[b -
-        n_fluid] of them written to nbr from first[b - n_fluid] on. Each of the 3^(dim-1) columns of 3 cells
-        about the ghost (runs, their sides -1 / 0 / +1 across in sides) is scanned over the slices along
-        the last axis (zstart, zbins a cell) within the reach left at the column's distance across."""
+        the 3^dim cells about it (wet[cell] 0: dry); the first cap[b - n_fluid] of them written to nbr from
+        first[b - n_fluid] on. The rows run in the blocks of bounds. Each of the 3^(dim-1) columns of 3 cells
+        about the ghost (runs, their sides -1 / 0 / +1 across in sides) is scanned over the slices along the
+        last axis (zstart, zbins a cell) within the reach left at the column's distance across."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
         last = dim - 1
@@ -140,7 +140,8 @@ def _compile(kernel, dim):
                             across2 += gap * gap
                         if across2 >= near2:
                             continue
-                        w = math.sqrt(near2 - across2) * (1.0 + 1e-9)  # the sliver: a slice clipped into its cell
+                        # the reach along the column, and a sliver for a particle clipped into its cell's slices
+                        w = math.sqrt(near2 - across2) + 1e-9 * cell
                         s0 = max(int((gz - w - origin[last]) * inv_fine), lo_s)
                         s1 = min(int((gz + w - origin[last]) * inv_fine), hi_s)
                         col = (c0 + runs[o] - iz) * zbins  # the column's slice 0
@@ -253,13 +254,13 @@ def _compile(kernel, dim):
                 rg = sw / svw  # Shepard: sum m W / sum V W
                 # the moment system A_g (rho_g, grad rho_g) = b_g of the module docstring, m (A_g, b_g) in
                 # the kernel's own units (cw for row 0, -cg for the gradient rows)
-                det, rc, gx, gy, gz = _corrected(three, cw * svw, cw * s0, cw * s1, cw * s2, -cg * t0, -cg * t1,
-                                                 -cg * t2, cw * sw, -cg * u0, -cg * u1, -cg * u2, -cg * m00,
-                                                 -cg * m01, -cg * m02, -cg * m11, -cg * m12, -cg * m22)
+                det, rho_c, gx, gy, gz = _corrected(three, cw * svw, cw * s0, cw * s1, cw * s2, -cg * t0, -cg * t1,
+                                                    -cg * t2, cw * sw, -cg * u0, -cg * u1, -cg * u2, -cg * m00,
+                                                    -cg * m01, -cg * m02, -cg * m11, -cg * m12, -cg * m22)
                 # first-order correction where the moment matrix is well conditioned, |det A_g| >= DET_LIMIT,
                 # else the Shepard value (English et al. 2022; DualSPHysics' determlimit)
                 if abs(det) >= DET_LIMIT:
-                    rg = rc
+                    rg = rho_c
                     back = -twice * (n0 * gx + n1 * gy + (n2 * gz if three else 0.0))  # (x_b - x_g) . grad rho
                 else:
                     # the Shepard value stands at the water's centroid about the ghost, offset c = sum V W e /
@@ -341,9 +342,10 @@ class GhostPass:
         return wet.reshape(-1).view(np.uint8)
 
     def rebuild(self, n_fluid, n_active, p, nl, skin):
-        """After the particles are sorted (by the NeighbourList nl, with ZBINS slices a cell): each ghost's fluid neighbours within the kernel's reach plus half
-        the skin, the whole skin for a piston's (no particle, piston included, moves half the skin before the
-        next rebuild), and the BLOCKS runs of rows of about equal work. Each row has room for its count at
+        """After the particles are sorted (by the NeighbourList nl, with ZBINS slices a cell): each ghost's
+        fluid neighbours within the kernel's reach plus half the skin, the whole skin for a piston's (no
+        particle, piston included, moves half the skin before the next rebuild), and the BLOCKS runs of rows
+        of about equal work. Each row has room for its count at
         the last layout plus a half (at least 32), so that one scan does (a quarter and 16 re-laid 3 of 9
         rebuilds of a flowing 3D dam break); a row that outgrew its room makes a second scan, with every
         row's room laid out anew."""

@@ -212,10 +212,11 @@ def cases():
     rows.append(Case("seed + mDBC: still water 10 s", "scheme profiles", "still_water",
                      "0.2 m of still water for 10 s under the seed's scheme with mDBC", STABLE,
                      both=["boundary.method=mdbc"], full=["resolution.dx=0.01"], sample_every=0.01, checks=rest,
-                     known="the seed's cubic spline at h = 1.3 dx with no density diffusion, under mDBC, sets the "
-                           "water moving from t = 0.4 s, in the middle of the tank near the surface: 18% of sqrt(gH) "
-                           "at dx = 2 cm and 16.5% at 1 cm, against 0.98% under DBC; delta-SPH Fourtakas 0.1 (1.6%) or "
-                           "Wendland C2 at 1.5 dx (1.4%) holds it (docs/stability.md)"))
+                     known="with no density diffusion and alpha = 0.05, mDBC with the walls' own velocity (zero, "
+                           "boundary.velocity: wall) sets the water moving from t = 0.4 s, first over the middle of "
+                           "the floor: 18% of sqrt(gH) at dx = 2 cm and 16.5% at 1 cm, against 0.98% under DBC; "
+                           "with extrapolated free-slip velocities 1.10% (no-slip 5.3%); alpha = 0.2 (0.2%), delta-SPH "
+                           "Fourtakas 0.1 (1.6%) or Wendland C2 at 1.5 dx (1.4%) hold it (docs/stability.md)"))
     rows.append(Case("1 cm wet bed, 3D", "thin layers", "wet_bed_3d",
                      "3D slice of the seed's 3D case: column onto a 1 cm wet bed, one particle deep", STABLE,
                      full=["resolution.dx=0.005"], checks=(_hammer(10), NO_LEAK)))
