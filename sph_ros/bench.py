@@ -252,7 +252,9 @@ def child_scheme_cost(spec, out, quick):
         for _ in range(10):
             s.step()
         solvers.append((label, s))
-    n_rates, rounds = (5, 8) if quick else (10, 30)
+    # a window of steps holds several neighbour rebuilds (one every 4-5 steps on these states): with 10 steps
+    # a window held two or three, and the rounds' ratios spread over 1.03-1.38 against 1.12-1.21 with 40
+    n_rates, n_steps, rounds = (5, 5, 8) if quick else (10, 40, 12)
     times = {label: ([], []) for label, _ in SCHEME_COST}
     for r in range(rounds):
         for label, s in solvers[r % len(solvers):] + solvers[:r % len(solvers)]:
@@ -260,11 +262,11 @@ def child_scheme_cost(spec, out, quick):
             for _ in range(n_rates):
                 s._rates()
             t1 = time.perf_counter()
-            for _ in range(n_rates):
+            for _ in range(n_steps):
                 s.step()
             t2 = time.perf_counter()
             times[label][0].append((t1 - t0) / n_rates)
-            times[label][1].append((t2 - t1) / n_rates)
+            times[label][1].append((t2 - t1) / n_steps)
     variants = []
     for label, _ in SCHEME_COST:
         rates, steps = times[label]
@@ -274,7 +276,7 @@ def child_scheme_cost(spec, out, quick):
                          "step_over_base": statistics.median(ratios),
                          "step_over_base_range": [min(ratios), max(ratios)]})
     return {"dim": dim, "dx": dx_c / k, "particles": solvers[0][1].n_active, "rounds": rounds,
-            "steps_per_window": n_rates, "variants": variants}
+            "rates_per_window": n_rates, "steps_per_window": n_steps, "variants": variants}
 
 
 def child_prepare(spec, out):
