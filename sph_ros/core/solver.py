@@ -181,7 +181,7 @@ class Solver:
         self.n_fluid, nb = self.nl.sort(self.p, rows)
         self.n_active = self.n_fluid + nb
         self.pairs_listed = self.nl.build(self.p, self.n_fluid, self.n_active)
-        if self.ghost:  # mDBC: the ghost nodes' cells and the share-out of the boundary rows
+        if self.ghost:  # mDBC: each ghost node's list of fluid neighbours, and the share-out of the rows
             self.ghost.rebuild(self.n_fluid, self.n_active, self.p, self.nl, self.skin)
         sol, g = self.solids, self.grid
         # a particle stays within half the skin of its cell until the next build, and so does a piston:
