@@ -17,8 +17,9 @@ import pytest
 
 from sph_ros.core.kernel import KERNELS
 from sph_ros.core.mdbc import DET_LIMIT
-from sph_ros.core.particles import FLUID, WALL
+from sph_ros.core.particles import FLUID, PISTON, WALL
 from sph_ros.core.solver import MDBC_DRY, MDBC_WET, Solver
+from sph_ros.paths import config_dir
 from sph_ros.scene import load_scene
 from sph_ros.scene.geometry import build_setup
 
@@ -89,19 +90,26 @@ def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
     np.testing.assert_allclose(s.face_rho[nf:na][wet], face[wet], rtol=1e-9)
 
 
-@pytest.mark.parametrize("scene", [TANK, TANK_3D])
+@pytest.mark.parametrize("scene", [TANK, TANK_3D, "piston flume"])
 def test_ghost_lists_hold_exactly_the_fluid_within_reach(scene):
     """Right after a rebuild each ghost's list is the set of fluid particles within the kernel's reach
-    plus half the skin of its node, by brute force over every fluid particle (the scan skips the cells and
-    the slices of cells out of reach), and the sort keeps each cell's particles in slice order."""
-    s = Solver(build_setup(load_scene(scene)))
-    for _ in range(30):
+    plus half the skin of its node (the whole skin for a moving piston's), by brute force over every fluid
+    particle (the scan skips the cells and the slices of cells out of reach), and the sort keeps each
+    cell's particles in slice order."""
+    if scene == "piston flume":  # walls, a beach and a piston under way
+        scene = load_scene(config_dir() / "stability" / "wave_flume.yaml", ["boundary.method=mdbc"])
+        steps = 300
+    else:
+        scene, steps = load_scene(scene), 30
+    s = Solver(build_setup(scene))
+    for _ in range(steps):
         s.step()
     s._rebuild()
     p, nf, na, g, nl = s.p, s.n_fluid, s.n_active, s.ghost, s.nl
-    near = s.kernel.support * p.h[0] + 0.5 * s.skin
+    reach = s.kernel.support * p.h[0]
     ghosts = p.pos[nf:na] + 2.0 * p.depth[nf:na, None] * p.normal[nf:na]
     for r, x in enumerate(ghosts):
+        near = reach + (s.skin if p.kind[nf + r] == PISTON else 0.5 * s.skin)
         d2 = ((p.pos[:nf] - x) ** 2).sum(axis=1)
         listed = g.nbr[g.first[r]:g.first[r] + g.count[r]]
         assert len(set(listed.tolist())) == len(listed)
