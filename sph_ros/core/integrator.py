@@ -41,6 +41,19 @@ def _largest(bounds):
     return math.sqrt(m)
 
 
+@njit(cache=True, inline="always")
+def _block(c, nc, n_fluid, n_active):
+    """Rows of block c of nc: an equal share of the fluid rows (f0:f1) and one of the boundary rows (b0:b1).
+    Equal runs of all the rows gave one thread the fluid and the other the boundary, whose rows cost a
+    fraction of a fluid row's: in a 3D tank, where the walls are most of the rows, 2 threads ran the
+    predictor-corrector's update slower than one."""
+    fs = (n_fluid + nc - 1) // nc
+    bs = (n_active - n_fluid + nc - 1) // nc
+    f0 = min(c * fs, n_fluid)
+    b0 = min(n_fluid + c * bs, n_active)
+    return f0, min(f0 + fs, n_fluid), b0, min(b0 + bs, n_active)
+
+
 @njit(parallel=True, cache=True)
 def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, vel, rho, pos_built, bounds, save,
             kind, body, pos0, disp, speed, rho_floor):
@@ -54,12 +67,10 @@ def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, ve
     """
     dim = pos.shape[1]
     nc = bounds.shape[0]
-    size = (n_active + nc - 1) // nc
     for c in prange(nc):
-        lo = c * size
-        hi = min(lo + size, n_active)
+        f0, f1, b0, b1 = _block(c, nc, n_fluid, n_active)
         d2max = 0.0
-        for i in range(lo, min(hi, n_fluid)):
+        for i in range(f0, f1):
             d2 = 0.0
             for d in range(dim):
                 if save:
@@ -71,13 +82,14 @@ def advance(n_fluid, n_active, dt, pos_n, vel_n, rho_n, xsph, acc, drho, pos, ve
                 e = x - pos_built[i, d]
                 d2 += e * e
             d2max = max(d2max, d2)
-        for i in range(lo, hi):
             if save:
                 rho_n[i] = rho[i]
             rho[i] = rho_n[i] + dt * drho[i]
-            if i >= n_fluid:
-                rho[i] = max(rho[i], rho_floor)
-                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
+        for i in range(b0, b1):
+            if save:
+                rho_n[i] = rho[i]
+            rho[i] = max(rho_n[i] + dt * drho[i], rho_floor)
+            d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
 
@@ -92,13 +104,11 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
     Pistons, the boundary's density floor, bounds and the return value as in advance."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
-    size = (n_active + nc - 1) // nc
     two = 1.0 if euler else 2.0
     for c in prange(nc):
-        lo = c * size
-        hi = min(lo + size, n_active)
+        f0, f1, b0, b1 = _block(c, nc, n_fluid, n_active)
         d2max = 0.0
-        for i in range(lo, min(hi, n_fluid)):
+        for i in range(f0, f1):
             d2 = 0.0
             for d in range(dim):
                 v = vel[i, d]
@@ -111,14 +121,16 @@ def verlet_advance(n_fluid, n_active, dt, euler, pos, vel, rho, vel_m1, rho_m1, 
                 e = x - pos_built[i, d]
                 d2 += e * e
             d2max = max(d2max, d2)
-        for i in range(lo, hi):
             r = rho[i]
             base = r if euler else rho_m1[i]
             rho_m1[i] = r
             rho[i] = base + two * dt * drho[i]
-            if i >= n_fluid:
-                rho[i] = max(rho[i], rho_floor)
-                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
+        for i in range(b0, b1):
+            r = rho[i]
+            base = r if euler else rho_m1[i]
+            rho_m1[i] = r
+            rho[i] = max(base + two * dt * drho[i], rho_floor)
+            d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
 
@@ -134,13 +146,11 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, cor
     corr is not read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
-    size = (n_active + nc - 1) // nc
     half = 0.5 * dt
     for c in prange(nc):
-        lo = c * size
-        hi = min(lo + size, n_active)
+        f0, f1, b0, b1 = _block(c, nc, n_fluid, n_active)
         d2max = 0.0
-        for i in range(lo, min(hi, n_fluid)):
+        for i in range(f0, f1):
             d2 = 0.0
             for d in range(dim):
                 v = vel[i, d]
@@ -151,12 +161,12 @@ def symplectic_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs, cor
                 e = x - pos_built[i, d]
                 d2 += e * e
             d2max = max(d2max, d2)
-        for i in range(lo, hi):
             rho_n[i] = rho[i]
             rho[i] = rho[i] + half * drho[i]
-            if i >= n_fluid:
-                rho[i] = max(rho[i], rho_floor)
-                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
+        for i in range(b0, b1):
+            rho_n[i] = rho[i]
+            rho[i] = max(rho[i] + half * drho[i], rho_floor)
+            d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
 
@@ -173,13 +183,11 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs
     corr nor xsph is read."""
     dim = pos.shape[1]
     nc = bounds.shape[0]
-    size = (n_active + nc - 1) // nc
     half = 0.5 * dt
     for c in prange(nc):
-        lo = c * size
-        hi = min(lo + size, n_active)
+        f0, f1, b0, b1 = _block(c, nc, n_fluid, n_active)
         d2max = 0.0
-        for i in range(lo, min(hi, n_fluid)):
+        for i in range(f0, f1):
             d2 = 0.0
             for d in range(dim):
                 v = vel_n[i, d] + dt * acc[i, d]
@@ -194,11 +202,10 @@ def symplectic_kick_drift(n_fluid, n_active, dt, pos, vel, rho, vel_n, rho_n, xs
                 e = x - pos_built[i, d]
                 d2 += e * e
             d2max = max(d2max, d2)
-        for i in range(lo, hi):
             rho[i] = rho_n[i] + dt * drho[i]
-            if i >= n_fluid:
-                rho[i] = max(rho[i], rho_floor)
-                d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
+        for i in range(b0, b1):
+            rho[i] = max(rho_n[i] + dt * drho[i], rho_floor)
+            d2max = max(d2max, _impose(i, kind, body, pos0, disp, speed, pos, vel, pos_built))
         bounds[c] = d2max
     return _largest(bounds)
 
