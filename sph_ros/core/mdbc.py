@@ -108,7 +108,7 @@ def _compile(kernel, dim):
         last = dim - 1
         x = rows_flat(pos)
         inv_cell = 1.0 / cell
-        inv_fine = inv_cell * zbins  # as neighbours.fine_keys: the slice of z is int((z - origin) * inv_fine)
+        inv_fine = inv_cell * zbins  # as neighbours.cell_keys: the slice of z is int((z - origin) * inv_fine)
         for blk in prange(bounds.shape[0] - 1):
             for b in range(bounds[blk], bounds[blk + 1]):
                 r = b - n_fluid

@@ -65,33 +65,30 @@ def cell_of(x, origin, inv_cell, shape, strides):
 
 
 @njit(parallel=True, cache=True)
-def cell_keys(pos, kind, origin, inv_cell, shape, strides, ncells, keys):
-    """Sort key of every particle: its cell, offset by ncells for boundary, 2*ncells if removed."""
+def cell_keys(pos, kind, origin, inv_cell, shape, strides, ncells, zbins, keys, fine):
+    """Sort key of every particle: its cell, offset by ncells for boundary, 2*ncells if removed. With zbins > 1
+    also fine[i] = keys[i] * zbins + the slice of its cell along the last axis it lies in: along the whole axis
+    a particle's slice is int((z - origin) * inv_cell * zbins), monotone in z, clipped into its cell (0 for a
+    removed particle); with zbins 1 fine is not written."""
     dim = pos.shape[1]
+    inv_fine = inv_cell * zbins
     for i in prange(pos.shape[0]):
         if kind[i] < 0:
             keys[i] = 2 * ncells
+            if zbins > 1:
+                fine[i] = 2 * ncells * zbins
             continue
         c = 0
+        u = 0.0
+        ic = 0
         for d in range(dim):
-            ic = int((pos[i, d] - origin[d]) * inv_cell)
+            u = pos[i, d] - origin[d]
+            ic = int(u * inv_cell)
             ic = min(max(ic, 1), shape[d] - 2)
             c += ic * strides[d]
         keys[i] = c if kind[i] == 0 else ncells + c
-
-
-@njit(parallel=True, cache=True)
-def fine_keys(pos, keys, origin, inv_cell, shape, zbins, fine):
-    """The sort key of every particle with its cell cut into zbins slices along the last axis: keys[i] *
-    zbins + the slice of pos[i] there. Along the whole axis a particle's slice is int((z - origin) * inv_cell
-    * zbins), monotone in z, clipped into its cell (a removed particle's slice is any of its bin's)."""
-    last = pos.shape[1] - 1
-    inv_fine = inv_cell * zbins
-    for i in prange(pos.shape[0]):
-        u = pos[i, last] - origin[last]
-        ic = min(max(int(u * inv_cell), 1), shape[last] - 2)
-        sub = min(max(int(u * inv_fine) - ic * zbins, 0), zbins - 1)
-        fine[i] = keys[i] * zbins + sub
+        if zbins > 1:  # u and ic are the last axis's
+            fine[i] = keys[i] * zbins + min(max(int(u * inv_fine) - ic * zbins, 0), zbins - 1)
 
 
 @njit(cache=True)
@@ -256,9 +253,10 @@ class NeighbourList:
         """Reorder particles (and the per-row arrays in extra) by (block, cell); returns (n_fluid, n_boundary).
         The positions at the last build (pos_built) serve as the reorder's scratch: build refreshes them."""
         g = self.grid
-        cell_keys(parts.pos, parts.kind, g.origin, 1.0 / g.cell, g.shape, g.strides, g.ncells, self.keys)
+        fine = self.keys if self.zkeys is None else self.zkeys
+        cell_keys(parts.pos, parts.kind, g.origin, 1.0 / g.cell, g.shape, g.strides, g.ncells, self.zbins, self.keys,
+                  fine)
         if self.zbins > 1:
-            fine_keys(parts.pos, self.keys, g.origin, 1.0 / g.cell, g.shape, self.zbins, self.zkeys)
             counting_sort(self.zkeys, self.zstart, self.perm)
             self.start[:] = self.zstart[::self.zbins]
         else:
