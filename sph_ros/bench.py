@@ -136,11 +136,11 @@ def _pairs_within(s):
     from numba import njit, prange
 
     @njit(parallel=True, cache=True)
-    def count(n, pos, h, ptr, nbr, half):
+    def count(n, pos, h, ptr, cnt, nbr, half):
         total = 0
         for i in prange(n):
             c = 0
-            for k in range(ptr[i], ptr[i + 1] - 1):  # the last slot of a row is spare
+            for k in range(ptr[i], ptr[i] + cnt[i]):
                 j = nbr[k]
                 r2 = 0.0
                 for d in range(pos.shape[1]):
@@ -152,7 +152,7 @@ def _pairs_within(s):
             total += c
         return total
 
-    return int(count(s.n_active, s.p.pos, s.p.h, s.nl.ptr, s.nl.nbr, half))
+    return int(count(s.n_active, s.p.pos, s.p.h, s.nl.ptr, s.nl.cnt, s.nl.nbr, half))
 
 
 def _window(s, steps, threads):

@@ -45,7 +45,7 @@ def test_half_list_holds_every_pair_once(dim):
     _, _, _, near = _all_pairs(s.p.pos, s.p.h, na)
     listed = np.zeros((na, na), dtype=np.int64)
     for i in range(na):
-        row = nl.nbr[nl.ptr[i]:nl.ptr[i + 1] - 1] if i < nf else []
+        row = nl.nbr[nl.ptr[i]:nl.ptr[i] + nl.cnt[i]] if i < nf else []
         for k, j in enumerate(row):
             listed[i, j] += 1
             assert (j < nf) == (nl.ptr[i] + k < nl.split[i])  # fluid neighbours first, then boundary ones
@@ -55,6 +55,26 @@ def test_half_list_holds_every_pair_once(dim):
     assert np.all(once[near] == 1)  # each pair within 2 h_ij once, from its fluid row
     assert np.all(once <= 1)
     assert not listed[nf:].any()  # boundary rows list nothing
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_build_whose_runs_outgrow_their_rooms_lists_the_same_pairs(dim):
+    """The one-scan build writes each run of rows into room sized by its count at the last build: where a run
+    has outgrown it (here every run, told its last count was 0), the build scans again with the rooms laid out
+    from the true counts and lists exactly what a build with the right rooms lists, row by row."""
+    s = _flowing(dim)
+    nl, nf = s.nl, s.n_fluid
+
+    def rows():
+        return [(nl.nbr[nl.ptr[i]:nl.split[i]].tolist(), nl.nbr[nl.split[i]:nl.ptr[i] + nl.cnt[i]].tolist())
+                for i in range(nf)]
+
+    pairs = nl.build(s.p, nf, s.n_active)
+    right = rows()
+    nl.used[:] = 0
+    assert nl.build(s.p, nf, s.n_active) == pairs
+    assert not nl.full.any()
+    assert rows() == right
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -70,7 +90,7 @@ def test_bins_of_one_colour_never_write_the_same_particle(dim):
             rows = [np.arange(nl.seg_lo[g], nl.seg_hi[g]) for g in range(nl.bins[colour, t], nl.bins[colour, t + 1])]
             rows = np.concatenate(rows) if rows else np.zeros(0, dtype=np.int64)
             rows_seen[rows] += 1
-            touched = np.unique(np.concatenate([rows] + [nl.nbr[nl.ptr[i]:nl.ptr[i + 1] - 1] for i in rows]))
+            touched = np.unique(np.concatenate([rows] + [nl.nbr[nl.ptr[i]:nl.ptr[i] + nl.cnt[i]] for i in rows]))
             assert np.all(owner[touched] == -1)
             owner[touched] = t
             busy += len(rows) > 0

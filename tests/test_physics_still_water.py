@@ -68,7 +68,7 @@ def test_hydrostatic_masses_make_the_lattice_and_the_start_densities_agree(mass,
     p, nl, nf = s.p, s.nl, s.n_fluid
     num, den = np.zeros(p.n), np.zeros(p.n)
     s.pairs.kernel_sums(nf, s.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.rho, p.mass, p.h, nl.ptr, nl.split,
-                        nl.nbr, num, den)
+                        nl.cnt, nl.nbr, num, den)
     x, z = p.pos[:nf, 0], p.pos[:nf, 1]
     reach = 2.0 * s.kernel.support * p.h[0]
     inner = (x > reach) & (x < 1.0 - reach) & (z > reach) & (z < H - reach)  # the tank is 1 m wide

@@ -2,14 +2,23 @@
 
 Particles are reordered by (block, cell): fluid first, then boundary, then removed ones, so that each
 block is contiguous and neighbours sit close in memory; with zbins > 1 (mDBC's ghost scans) each cell's
-particles are ordered by their slice of it along the last axis too. The neighbour list (CSR, int32)
+particles are ordered by their slice of it along the last axis too. The neighbour list (int32 indices)
 holds every pair closer than the kernel's support radius (support x h_ij) + skin once: fluid row i lists
 its fluid neighbours j > i (its own cell after i, then the forward half of the cell stencil), up to
-split[i], then all its boundary neighbours; boundary rows list nothing (every pair involving water is
-held by its fluid row). The pair loops add each pair's contribution to both particles. The list stays
-valid while no particle has moved half the skin since the build (the solver checks after every position
-update). Row i runs from ptr[i] to ptr[i+1] - 1 (one spare slot per row lets the fill write every
-candidate and advance only on a hit, without a branch).
+split[i], then all its boundary neighbours, cnt[i] in all from ptr[i] on; boundary rows list nothing
+(every pair involving water is held by its fluid row). The pair loops add each pair's contribution to
+both particles. The list stays valid while no particle has moved half the skin since the build (the
+solver checks after every position update).
+
+One scan per build (a count and then a fill scan took 1.4-1.8x as long): the fluid rows are cut into
+FILL_BLOCKS runs of whole cells, each written by one thread into its own stretch of nbr, row after row,
+with room for the run's count at the last build, a sixteenth more and one row's candidates. A run keeps
+its cells from build to build, so its count moves only by the particles that enter or leave them (runs of
+equal length moved by 8-20 % on a flowing 3D dam break: a single row's half list changes as its particle
+changes places in its cell). A row is written only where all its candidates fit in what is left of the
+room (every candidate goes to the next slot and stays there only if near: branch-free); a run that does
+not fit counts on, and the build re-cuts the runs, lays the rooms out from the counts and scans again
+(the first build, after a count-only scan, too).
 
 Tiles make the pair loops' writes to j race-free without atomics or per-thread buffers: the cells
 are grouped into tiles of 2 x 2 cells in the two slowest axes of the cell index (x and z in 2D, x and
@@ -112,11 +121,16 @@ def counting_sort(keys, start, perm):
 BINS = 16  # per colour: runs of tiles of about equal work, split between the threads
 
 
+FILL_BLOCKS = 128  # runs of fluid rows with a stretch of nbr each (the scan's parallel work items)
+SLACK = 16  # a run's room: its count at the last build, 1/SLACK of it more, and one row's candidates
+
+
 @njit(cache=True, inline="always")
 def _scan(x, h, xi, yi, zi, reach_i, lo, hi, half_support, nbr, base, fill, dim):
     """Count (and with fill, write from base) the particles j of lo..hi within reach of row i: closer than
-    reach_i + half_support h_j (the support at h_ij plus the skin). x is the positions flattened
-    (rows_flat); j is unsigned there, as in the pair loops."""
+    reach_i + half_support h_j (the support at h_ij plus the skin). Every candidate is written to the next
+    slot and kept there only if near (branch-free), so the writes reach one slot past the count. x is the
+    positions flattened (rows_flat); j is unsigned there, as in the pair loops."""
     n = 0
     for jj in range(lo, hi):
         j = np.uint64(jj)
@@ -138,28 +152,49 @@ def _neighbour_pass(dim):
     """neighbour_pass compiled for one dimension (a constant of its code, as in the pair loops)."""
 
     @njit(parallel=True, cache=True)
-    def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, half_support, skin, ptr, nbr, split,
-                       fill):
-        """Count into ptr[i + 1] (fill=False) or write from ptr[i] (fill=True) the neighbours of every fluid
-        row: fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones."""
+    def neighbour_pass(n_fluid, pos, h, keys, start, ncells, offsets, forward, half_support, skin, rows, room, ptr,
+                       split, cnt, nbr, used, full, fill):
+        """The neighbours of every fluid row, run by run (rows[b]:rows[b + 1], written into nbr[room[b]:room[b
+        + 1]]): fluid ones j > i (own cell after i, then the forward cells), split[i], then the boundary ones;
+        ptr[i] the row's first slot, cnt[i] its count, used[b] the run's. A row is written only if all its
+        candidates fit in what is left of the run's room; where one does not (full[b] = 1), the run counts on
+        without writing. With fill False nothing is written."""
         x = rows_flat(pos)
-        for i in prange(n_fluid):
-            c = keys[i]
-            base = ptr[i]
-            a = dim * i
-            xi, yi, zi = x[a], x[a + 1], x[a + dim - 1]
-            reach = half_support * h[i] + skin
-            n = _scan(x, h, xi, yi, zi, reach, i + 1, start[c + 1], half_support, nbr, base, fill, dim)
-            for o in forward:
-                cc = c + o
-                n += _scan(x, h, xi, yi, zi, reach, start[cc], start[cc + 1], half_support, nbr, base + n, fill, dim)
-            if fill:
-                split[i] = base + n
-            for o in offsets:
-                b = ncells + c + o
-                n += _scan(x, h, xi, yi, zi, reach, start[b], start[b + 1], half_support, nbr, base + n, fill, dim)
-            if not fill:
-                ptr[i + 1] = n + 1  # with the spare slot
+        for blk in prange(rows.shape[0] - 1):
+            at = room[blk]
+            write = fill
+            full[blk] = 0
+            cell = -1
+            cand = 0
+            for i in range(rows[blk], rows[blk + 1]):
+                c = keys[i]
+                if write:
+                    if c != cell:  # the candidates of a row of cell c: at most its stencil's particles
+                        cell = c
+                        cand = start[c + 1] - start[c]
+                        for o in forward:
+                            cand += start[c + o + 1] - start[c + o]
+                        for o in offsets:
+                            cand += start[ncells + c + o + 1] - start[ncells + c + o]
+                    if at + cand > room[blk + 1]:
+                        write = False
+                        full[blk] = 1
+                a = dim * i
+                xi, yi, zi = x[a], x[a + 1], x[a + dim - 1]
+                reach = half_support * h[i] + skin
+                n = _scan(x, h, xi, yi, zi, reach, i + 1, start[c + 1], half_support, nbr, at, write, dim)
+                for o in forward:
+                    cc = c + o
+                    n += _scan(x, h, xi, yi, zi, reach, start[cc], start[cc + 1], half_support, nbr, at + n, write,
+                               dim)
+                split[i] = at + n
+                for o in offsets:
+                    b = ncells + c + o
+                    n += _scan(x, h, xi, yi, zi, reach, start[b], start[b + 1], half_support, nbr, at + n, write, dim)
+                ptr[i] = at
+                cnt[i] = n
+                at += n
+            used[blk] = at - room[blk]
 
     return neighbour_pass
 
@@ -229,8 +264,13 @@ class NeighbourList:
         bins = (2 * grid.ncells + 1) * zbins + 1
         self.zkeys = np.empty(n, dtype=np.int32 if bins < 2 ** 31 - 1 else np.int64) if zbins > 1 else None
         self.zstart = np.empty(bins, dtype=np.int64) if zbins > 1 else None
-        self.ptr = np.zeros(n + 1, dtype=np.int64)
+        self.ptr = np.zeros(n + 1, dtype=np.int64)  # row i: slots ptr[i] ... ptr[i] + cnt[i] - 1 of nbr
         self.split = np.zeros(n, dtype=np.int64)
+        self.cnt = np.zeros(n, dtype=np.int32)
+        self.cuts = None  # run b holds the rows of cells cuts[b] ... cuts[b + 1] - 1
+        self.room = np.zeros(FILL_BLOCKS + 1, dtype=np.int64)  # run b writes nbr[room[b]:room[b + 1]]
+        self.used = np.zeros(FILL_BLOCKS, dtype=np.int64)  # each run's count at the last build
+        self.full = np.zeros(FILL_BLOCKS, dtype=np.uint8)  # 1 where a run's room was too small
         self.forward = grid.offsets[grid.offsets > 0]
         size = int(grid.shape[0]) * ((int(grid.shape[1]) + 1) // 2)  # runs: one per x slab and tile row at most
         self.seg_lo = np.zeros(size, dtype=np.int64)
@@ -272,23 +312,55 @@ class NeighbourList:
         return n_fluid, n_active - n_fluid
 
     def build(self, parts, n_fluid, n_active):
-        """Sorted particles in; CSR half neighbour list (ptr, split, nbr) out. Returns the number of pairs listed.
-        A list that outgrows nbr gets a new one 5 % larger, the old one released first."""
+        """Sorted particles in; half neighbour list (ptr, split, cnt, nbr) out. Returns the number of pairs
+        listed. A list that outgrows nbr gets a new one 5 % larger, the old one released first."""
         g = self.grid
+        neighbour_pass = NEIGHBOUR_PASS[parts.pos.shape[1]]
+        fresh = self.cuts is None
+        if fresh:
+            self._cut(n_fluid)
         args = (n_fluid, parts.pos, parts.h, self.keys, self.start, g.ncells, g.offsets, self.forward,
                 0.5 * self.support, self.skin)
-        neighbour_pass = NEIGHBOUR_PASS[parts.pos.shape[1]]
-        neighbour_pass(*args, self.ptr, self.nbr, self.split, False)
-        self.ptr[0] = 0
-        np.cumsum(self.ptr[1:n_fluid + 1], out=self.ptr[1:n_fluid + 1])
-        self.ptr[n_fluid + 1:] = self.ptr[n_fluid]
-        size = int(self.ptr[n_fluid])
-        if size > self.nbr.shape[0]:
-            self.nbr = None  # not held alongside the new one
-            self.nbr = np.empty(int(size * 1.05) + 16, dtype=np.int32)  # 5% for the list to grow into
-        neighbour_pass(*args, self.ptr, self.nbr, self.split, True)
+        if fresh:  # the first build: count each row, then lay the runs out
+            neighbour_pass(*args, self.start[self.cuts], self.room, self.ptr, self.split, self.cnt, self.nbr,
+                           self.used, self.full, False)
+            self._tally(n_fluid)
+        # a row's candidates: at most its cells' particles, 1 + forward cells of fluid, 3^dim cells of boundary
+        spare = (1 + len(self.forward) + len(g.offsets)) * int(np.diff(self.start[:2 * g.ncells + 1]).max())
+        for _ in range(2):
+            self._lay_out(spare)
+            neighbour_pass(*args, self.start[self.cuts], self.room, self.ptr, self.split, self.cnt, self.nbr,
+                           self.used, self.full, True)
+            if not self.full.any():
+                break
+            self._cut(n_fluid)  # re-cut into runs of equal length; their counts from this pass's rows
+            self._tally(n_fluid)
+        self.ptr[n_fluid:] = self.room[-1]
+        self.cnt[n_fluid:] = 0
         tiles(self.start, self.ptr, g.strides[0], g.strides[1], g.shape[0], g.shape[1], self.seg_lo, self.seg_hi,
               self.bins)
         np.copyto(self.pos_built, parts.pos)
         self.builds += 1
-        return size - n_fluid
+        return int(self.used.sum())
+
+    def _cut(self, n_fluid):
+        """Cut the fluid rows into FILL_BLOCKS runs of about equal length, each of whole cells: a run keeps its
+        cells from build to build (until it outgrows its room), so its count moves only by the particles that
+        enter or leave them."""
+        share = np.minimum((n_fluid * np.arange(1, FILL_BLOCKS)) // FILL_BLOCKS, max(n_fluid - 1, 0))
+        self.cuts = np.concatenate(([0], self.keys[share] if n_fluid else np.zeros(FILL_BLOCKS - 1, np.int64),
+                                    [self.grid.ncells])).astype(np.int64)
+
+    def _tally(self, n_fluid):
+        """Each run's count from the rows' counts."""
+        total = np.concatenate(([0], np.cumsum(self.cnt[:n_fluid], dtype=np.int64)))
+        self.used[:] = np.diff(total[self.start[self.cuts]])
+
+    def _lay_out(self, spare):
+        """Each run's room in nbr: its last count, 1/SLACK of it more, and `spare` slots (one row's candidates)."""
+        self.room[0] = 0
+        np.cumsum(self.used + self.used // SLACK + spare, out=self.room[1:])
+        size = int(self.room[-1])
+        if size > self.nbr.shape[0]:
+            self.nbr = None  # not held alongside the new one
+            self.nbr = np.empty(int(size * 1.05) + 16, dtype=np.int32)  # 5% for the list to grow into

@@ -29,7 +29,7 @@ _CACHE = {}
 
 
 @njit(cache=True, inline="always")
-def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, xsph, mumax, norm, kid, diff, tens,
+def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, cnt, nbr, prm, acc, drho, xsph, mumax, norm, kid, diff, tens,
          xs, support2):
     """Add every pair of fluid row i to i and to its neighbours: acc and xsph get the sums of eqs. 10 and
     16 (without gravity and the eps factor), drho eq. 13, mumax the largest |mu_ij| of each particle.
@@ -84,7 +84,7 @@ def _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, acc, drho, 
             xsph[b + TWO] += mi * xw * dw
         mu_i = max(mu_i, mu)
         mumax[j] = max(mumax[j], mu)
-    for k in range(split[i], ptr[i + 1] - 1):
+    for k in range(split[i], ptr[i] + cnt[i]):
         j = np.uint64(nbr[k])
         b = THREE * j
         dx = xi - x[b]
@@ -124,7 +124,7 @@ def build(scheme):
     digest = SOURCES_DIGEST  # captured: a change to any inlined source gives new cache entries
 
     @njit(parallel=True, fastmath=True, cache=True)
-    def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, nbr, prm,
+    def rates(n_fluid, n_active, seg_lo, seg_hi, bins, pos, vel, rho, mass, h, prho2, csound, ptr, split, cnt, nbr, prm,
               acc, drho, xsph, dtmin):
         """P/rho^2 and the sound speed of every active particle (eq. 14), then acc, drho and the XSPH velocity
         of every fluid particle, drho of every boundary particle, and the per-particle time-step bound
@@ -146,7 +146,7 @@ def build(scheme):
             for t in prange(bins.shape[1] - 1):
                 for sg in range(bins[colour, t], bins[colour, t + 1]):
                     for i in range(seg_lo[sg], seg_hi[sg]):
-                        _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, nbr, prm, af, drho, sf, dtmin, norm,
+                        _row(i, x, v, rho, mass, h, prho2, csound, ptr, split, cnt, nbr, prm, af, drho, sf, dtmin, norm,
                              kid, diff, tens, xs, support2)
         bound = math.inf
         for i in prange(n_fluid):
@@ -163,7 +163,7 @@ def build(scheme):
 
 
     @njit(parallel=True, fastmath=True, cache=True)
-    def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, nbr, num, den):
+    def kernel_sums(n_fluid, n_active, seg_lo, seg_hi, bins, pos, rho, mass, h, ptr, split, cnt, nbr, num, den):
         """num = sum m_j W_ij, den = sum m_j/rho_j W_ij (eqs. 12, 18): over all neighbours and the particle
         itself for fluid rows, over the fluid neighbours only for boundary rows."""
         if digest == 0:  # never (see rates)
@@ -176,7 +176,7 @@ def build(scheme):
             for t in prange(bins.shape[1] - 1):
                 for sg in range(bins[colour, t], bins[colour, t + 1]):
                     for i in range(seg_lo[sg], seg_hi[sg]):
-                        for k in range(ptr[i], ptr[i + 1] - 1):
+                        for k in range(ptr[i], ptr[i] + cnt[i]):
                             j = nbr[k]
                             dx = pos[i, 0] - pos[j, 0]
                             dy = pos[i, 1] - pos[j, 1]

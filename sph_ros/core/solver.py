@@ -203,7 +203,7 @@ class Solver:
         if self.ghost:
             self._boundary_values()
         self.bound = self.pairs.rates(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.vel, p.rho,
-                                      p.mass, p.h, self.prho2, self.csound, nl.ptr, nl.split, nl.nbr, self.prm,
+                                      p.mass, p.h, self.prho2, self.csound, nl.ptr, nl.split, nl.cnt, nl.nbr, self.prm,
                                       self.acc, self.drho, self.xsph, self.dtmin)
         if self.ghost:  # mDBC: the densities of boundary particles with a wet ghost come from it
             nb = slice(self.n_fluid, self.n_active)
@@ -269,7 +269,7 @@ class Solver:
         """Kernel sums of every active particle: over all neighbours for fluid rows, fluid ones for boundary."""
         p, nl = self.p, self.nl
         self.pairs.kernel_sums(self.n_fluid, self.n_active, nl.seg_lo, nl.seg_hi, nl.bins, p.pos, p.rho, p.mass, p.h,
-                               nl.ptr, nl.split, nl.nbr, self.num, self.den)
+                               nl.ptr, nl.split, nl.cnt, nl.nbr, self.num, self.den)
 
     def _relax_boundary(self):
         """Deck density relaxation (seed eq. 18, as we read it): a flagged boundary particle takes the
