@@ -2,8 +2,9 @@
 
   python -m sph_ros.node.bench overhead [SCENE] [--t-end T] [--repeat N]
       wall time of the bare solver, the headless run (log + recording) and the solver node (log +
-      recording + ROS publishing, with a subscriber to every topic in another process), over the
-      same simulated span, interleaved in one process; prints each and the ratios.
+      recording + ROS publishing), the node both with no subscriber and with a subscriber to every
+      topic in another process, over the same simulated span, interleaved in one process; prints
+      each, the ratios, and the time the node spent inside its publish calls.
   python -m sph_ros.node.bench cloud [--points N ...] [--rate HZ] [--seconds S]
       PointCloud2 throughput: one process publishes clouds of N points as the node does (CDR bytes,
       sensor-data QoS), a subscriber in another process counts what arrives (messages/s, MB/s, lost).
@@ -111,6 +112,20 @@ def cloud(points_list, rate, seconds, domain_id):
     rclpy.shutdown(context=ctx)
 
 
+def _timed_publishers(node):
+    """Wrap each of node's publishers so that the seconds spent inside publish() add up in the returned
+    [messages, seconds]."""
+    spent = [0, 0.0]
+    for pub in node._pubs.values():
+        def timed(cdr, publish=pub.publish):
+            t0 = time.perf_counter()
+            publish(cdr)
+            spent[0] += 1
+            spent[1] += time.perf_counter() - t0
+        pub.publish = timed
+    return spent
+
+
 def overhead(scene_path, t_end, repeat, domain_id):
     from ..core.solver import Solver
     from ..scene import load_scene
@@ -121,8 +136,10 @@ def overhead(scene_path, t_end, repeat, domain_id):
     overrides = [f"time.t_end={t_end}"]
     scene = load_scene(scene_path, overrides)
     ctx = _context(domain_id)
-    walls = {"bare solver": [], "headless run": [], "solver node": []}
-    inside = {"headless run": [], "solver node": []}  # (wall, of which in solver steps) of one run
+    nodes = ("node, no subscriber", "node + subscriber")
+    walls = {"bare solver": [], "headless run": [], **{k: [] for k in nodes}}
+    inside = {k: [] for k in walls if k != "bare solver"}  # (wall, of which in solver steps) of one run
+    publish = {k: [] for k in nodes}  # (messages, seconds inside publish) of one run
     with tempfile.TemporaryDirectory() as tmp:
         warm = Simulation(scene, f"{tmp}/warm-up")  # JIT compile (or cache load) of every kernel, untimed
         while warm.t < 3 * scene["output"]["particles_every"]:
@@ -143,32 +160,46 @@ def overhead(scene_path, t_end, repeat, domain_id):
             walls["headless run"].append(time.perf_counter() - t0)
             inside["headless run"].append((walls["headless run"][-1], summary["wall_time_s"] + summary["compile_s"]))
 
-            node = SolverNode(context=ctx, parameter_overrides=SolverNode.overrides(
-                scene=scene_path, overrides=overrides, out_dir=f"{tmp}/node{r}"))
-            sub = start_subscriber(domain_id, [list(x) for x in node.topic_types()], 3600.0)
-            node.wait_for_subscribers(10.0)
-            t0 = time.perf_counter()
-            node.run()
-            walls["solver node"].append(time.perf_counter() - t0)
-            summary = node.last_summary
-            inside["solver node"].append((walls["solver node"][-1], summary["wall_time_s"] + summary["compile_s"]))
-            sub.terminate()
-            sub.wait()
-            node.destroy_node()
+            for k in nodes:
+                node = SolverNode(context=ctx, parameter_overrides=SolverNode.overrides(
+                    scene=scene_path, overrides=overrides, out_dir=f"{tmp}/{k.split(',')[0]}{len(walls[k])}"))
+                spent = _timed_publishers(node)
+                sub = None
+                if k == "node + subscriber":
+                    sub = start_subscriber(domain_id, [list(x) for x in node.topic_types()], 3600.0)
+                    node.wait_for_subscribers(10.0)
+                t0 = time.perf_counter()
+                node.run()
+                walls[k].append(time.perf_counter() - t0)
+                summary = node.last_summary
+                inside[k].append((walls[k][-1], summary["wall_time_s"] + summary["compile_s"]))
+                publish[k].append(tuple(spent))
+                if sub is not None:
+                    sub.terminate()
+                    sub.wait()
+                node.destroy_node()
     rclpy.shutdown(context=ctx)
     bare = statistics.median(walls["bare solver"])
     print(f"scene {scene_path}, t_end = {t_end} s, {repeat} interleaved repeats (median wall s):")
     for k, v in walls.items():
         med = statistics.median(v)
-        print(f"  {k:<13} {med:7.3f} s  ({med / bare:.3f} x bare)  runs: {', '.join(f'{x:.3f}' for x in v)}")
-    node_ratio = [n / b for n, b in zip(walls["solver node"], walls["bare solver"])]
-    print(f"node wall over the bare solver's: {100 * (statistics.median(node_ratio) - 1):+.1f} % "
-          f"(per-repeat: {', '.join(f'{100 * (x - 1):+.1f}' for x in node_ratio)} %)")
+        print(f"  {k:<20} {med:7.3f} s  ({med / bare:.3f} x bare)  runs: {', '.join(f'{x:.3f}' for x in v)}")
+    for k in nodes:
+        ratio = [n / b for n, b in zip(walls[k], walls["bare solver"])]
+        print(f"{k}: wall over the bare solver's {100 * (statistics.median(ratio) - 1):+.1f} % "
+              f"(per-repeat: {', '.join(f'{100 * (x - 1):+.1f}' for x in ratio)} %)")
     print("within each run, the time outside solver steps (measurements, messages, publishing, log, recording,")
     print("the node's loop) over the time inside them; less sensitive to other load on the machine:")
     for k, v in inside.items():
         r = [(w - s) / s for w, s in v]
-        print(f"  {k:<13} {100 * statistics.median(r):5.1f} %  (per-repeat: {', '.join(f'{100 * x:.1f}' for x in r)} %)")
+        each = ", ".join(f"{100 * x:.1f}" for x in r)
+        print(f"  {k:<20} {100 * statistics.median(r):5.1f} %  (per-repeat: {each} %)")
+    print("of it, inside the publish calls (a subscriber on these 2 cores runs its callbacks in them):")
+    for k in nodes:
+        share = [sec / s for (_, sec), (_, s) in zip(publish[k], inside[k])]
+        per = [1e6 * sec / max(n, 1) for n, sec in publish[k]]
+        print(f"  {k:<20} {100 * statistics.median(share):5.1f} % of the steps' time, "
+              f"{statistics.median(per):.0f} us a message ({publish[k][0][0]} messages a run)")
 
 
 def main(argv=None):
