@@ -352,9 +352,13 @@ class NeighbourList:
                                     [self.grid.ncells])).astype(np.int64)
 
     def _tally(self, n_fluid):
-        """Each run's count from the rows' counts."""
-        total = np.concatenate(([0], np.cumsum(self.cnt[:n_fluid], dtype=np.int64)))
-        self.used[:] = np.diff(total[self.start[self.cuts]])
+        """Each run's count from the rows' counts (no array of a particle's size on the way: the peak
+        memory counts it)."""
+        rows = self.start[self.cuts]
+        some = rows[1:] > rows[:-1]  # an empty run's count is 0; reduceat would give it its next row's
+        self.used[:] = 0
+        if some.any():
+            self.used[some] = np.add.reduceat(self.cnt[:n_fluid], rows[:-1][some], dtype=np.int64)
 
     def _lay_out(self, spare):
         """Each run's room in nbr: its last count, 1/SLACK of it more, and `spare` slots (one row's candidates)."""
