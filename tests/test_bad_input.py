@@ -197,6 +197,21 @@ def test_unstable_dt_runs_only_when_allowed_and_warns():
         load_scene(copy.deepcopy(BASE), ["time.dt=0.01", "time.allow_unstable_dt=true"])
 
 
+def test_mdbc_without_density_diffusion_warns():
+    """docs/stability.md: under mDBC with no density diffusion still water starts to move (18 % of sqrt(g H)
+    under the seed's scheme); the scene loads, with a warning that says what to use instead."""
+    import warnings
+
+    from sph_ros.scene.checks import SchemeWarning
+
+    with pytest.warns(SchemeWarning, match="density diffusion"):
+        load_scene(copy.deepcopy(BASE), ["boundary.method=mdbc", "physics.profile=seed"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SchemeWarning)
+        load_scene(copy.deepcopy(BASE), ["boundary.method=mdbc", "physics.profile=modern"])
+        load_scene(copy.deepcopy(BASE), ["physics.profile=seed"])
+
+
 # --- the file itself: size, encoding, duplicate keys, aliases, depth ------------------------------------
 def _refused_file(tmp_path, data, *expected):
     path = tmp_path / "scene.yaml"
