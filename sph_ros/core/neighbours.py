@@ -202,11 +202,19 @@ def _neighbour_pass(dim):
 NEIGHBOUR_PASS = {2: _neighbour_pass(2), 3: _neighbour_pass(3)}  # each compiled on its first call
 
 
+@njit(cache=True, inline="always")
+def _pairs_before(i, ptr, rows, off):
+    """The pairs listed in the fluid rows before row i: its first slot, less the room the runs before its
+    own left unused (off[b]: run b's first slot less the pairs of the runs before it)."""
+    b = min(np.searchsorted(rows, i, side="right") - 1, off.shape[0] - 1)
+    return ptr[i] - off[b]
+
+
 @njit(cache=True)
-def tiles(start, cnt, s0, s1, n0, n1, seg_lo, seg_hi, bins):
+def tiles(start, ptr, rows, off, s0, s1, n0, n1, seg_lo, seg_hi, bins):
     """Fill seg_lo/seg_hi with the fluid row runs of every non-empty 2 x 2 tile, colour by colour, and
     bins[colour, t]:bins[colour, t + 1] with the runs of BINS consecutive groups of whole tiles of that
-    colour holding about equal work (cnt[i] + 1 for each row i: its listed pairs and its own). Row order within
+    colour holding about equal work (each row's listed pairs and one for the row itself). Row order within
     a tile, and so every sum, does not depend on how the bins are shared between threads."""
     nseg = 0
     nb = bins.shape[1] - 1
@@ -224,8 +232,7 @@ def tiles(start, cnt, s0, s1, n0, n1, seg_lo, seg_hi, bins):
                         lo = start[ix * s0 + 2 * b1 * s1]
                         hi = start[ix * s0 + min(2 * b1 + 2, n1) * s1]
                         if hi > lo:
-                            for i in range(lo, hi):
-                                w += cnt[i] + 1  # its pairs, and the row's own work
+                            w += _pairs_before(hi, ptr, rows, off) - _pairs_before(lo, ptr, rows, off) + hi - lo
                             if pass_ == 1:
                                 seg_lo[nseg] = lo
                                 seg_hi[nseg] = hi
@@ -338,8 +345,9 @@ class NeighbourList:
             self._tally(n_fluid)
         self.ptr[n_fluid:] = self.room[-1]
         self.cnt[n_fluid:] = 0
-        tiles(self.start, self.cnt, g.strides[0], g.strides[1], g.shape[0], g.shape[1], self.seg_lo, self.seg_hi,
-              self.bins)
+        off = self.room - np.concatenate(([0], np.cumsum(self.used)))  # run b's first slot less the pairs before it
+        tiles(self.start, self.ptr, self.start[self.cuts], off, g.strides[0], g.strides[1], g.shape[0], g.shape[1],
+              self.seg_lo, self.seg_hi, self.bins)
         np.copyto(self.pos_built, parts.pos)
         self.builds += 1
         return int(self.used.sum())
