@@ -343,6 +343,8 @@ class NeighbourList:
                 break
             self._cut(n_fluid)  # re-cut into runs of equal length; their counts from this pass's rows
             self._tally(n_fluid)
+        else:  # rooms laid out from this very scan's counts always hold them
+            raise RuntimeError("neighbour list: a run outgrew room laid out from its own count")
         self.ptr[n_fluid:] = self.room[-1]
         self.cnt[n_fluid:] = 0
         off = self.room - np.concatenate(([0], np.cumsum(self.used)))  # run b's first slot less the pairs before it
