@@ -34,11 +34,12 @@ rebuild (`rebuild`) each ghost gets the list of fluid particles within the kerne
 holds every neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of
 about equal work (list lengths), which the threads share: the boundary rows are sorted by cell, so
 equal-sized runs left one thread with the wet walls and the other with the dry ones. The lists are built
-branch-free, in the same blocks (the last rebuild's); a ghost in a cell with no fluid in the 3^dim cells
-about it is dry without a scan, and each column of 3 cells about a wet one is scanned only over the slices
-of its cells (ZBINS a cell along the last axis, sorted so by the NeighbourList) within the reach left at the
-column's distance across: a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. The values' loop
-over them is branch-free too, which LLVM vectorises. Scanning the ghost's 3^dim cells at every rate
+in the same blocks (the last rebuild's), each candidate written to the row's next slot while the row has
+room and kept only if near; a ghost in a cell with no fluid in the 3^dim cells about it is dry without a
+scan, and each column of 3 cells about a wet one is scanned only over the slices of its cells (ZBINS a cell
+along the last axis, sorted so by the NeighbourList) within the reach left at the column's distance across:
+a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. The values' loop over them is branch-free,
+which LLVM vectorises. Scanning the ghost's 3^dim cells at every rate
 evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles and 1.51x at 51 104
 (docs/performance.md).
 """
@@ -154,7 +155,7 @@ def _compile(kernel, dim):
                             if three:
                                 e2 = x[q + TWO] - g2
                                 dist2 += e2 * e2
-                            if k < room:  # branch-free compaction (as neighbours._scan): write, count if near
+                            if k < room:  # compaction as neighbours._scan (write, count if near), in the room
                                 nbr[base + k] = jj
                             k += dist2 < near2
                 count[r] = k
