@@ -25,11 +25,11 @@ class Params(NamedTuple):
     alpha: float  # artificial viscosity (eq. 11)
     eps_xsph: float  # XSPH factor (eq. 16)
     g: float  # gravity, along -z
-    delta: float  # delta-SPH coefficient
     c0: float  # reference speed of sound
     rho0: float  # reference density
     b: float  # Tait B = c0^2 rho0 / gamma (eq. 14)
     gamma: float  # Tait exponent
     dp: float  # particle spacing (the tensile term's W(dp))
     hydro: float  # rho0 g / c0^2: the linearised hydrostatic density gradient of Fourtakas' term
+    diffuse: float  # 2 delta c0 / rho0, delta the delta-SPH coefficient: the diffusion term's factor (core/terms.py)
     gscale: float  # the kernel gradient's factor: 1, or 1 / the start lattice's gradient moment (resolution.gradient)

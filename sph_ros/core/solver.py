@@ -52,9 +52,9 @@ class SolverSetup:
 
     def params(self):
         """The run-time numbers of the pair loops, by name."""
-        return Params(alpha=self.alpha, eps_xsph=self.xsph_eps, g=self.g, delta=self.delta, c0=self.c0,
-                      rho0=self.rho0, b=self.b, gamma=self.gamma, dp=self.dp,
-                      hydro=self.rho0 * self.g / (self.c0 * self.c0), gscale=self.gradient_scale)
+        return Params(alpha=self.alpha, eps_xsph=self.xsph_eps, g=self.g, c0=self.c0, rho0=self.rho0, b=self.b,
+                      gamma=self.gamma, dp=self.dp, hydro=self.rho0 * self.g / (self.c0 * self.c0),
+                      diffuse=2.0 * self.delta * self.c0 / self.rho0, gscale=self.gradient_scale)
 
 
 MDBC_DRY = 0.1  # mDBC: a ghost node whose Shepard sum is below this share of a full kernel counts as dry

@@ -76,15 +76,16 @@ def _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, hij, vdotr, zij, rhoi, rhoj, p
     d_i = 0.0
     d_j = 0.0
     if diff == FOURTAKAS or (diff == MOLTENI and both_fluid):
-        # delta-SPH: D_i += -2 delta h c0 (rho_j - rho_i - rho^H_ji) (r_ij . grad_i W) / (r^2 + eta^2) V_j
-        # (Molteni & Colagrossi 2009); Fourtakas et al. (2019) remove the hydrostatic part, linearised:
-        # rho^H_ji = rho0 g z_ij / c0^2 (eq. 17 to first order), antisymmetric, so mass is conserved.
+        # delta-SPH: D_i += 2 delta h c0 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W) / r^2 V_j (Molteni &
+        # Colagrossi 2009), with r_ji . grad_i W = -fac r^2; Fourtakas et al. (2019) remove the hydrostatic
+        # part, linearised: rho^H_ji = rho0 g z_ij / c0^2 (eq. 17 to first order). V_j = m_j / rho0, the
+        # volume at rest (m_j / rho_j to within the density error): no division, and nothing waits on one.
         drho = rhoj - rhoi
         if diff == FOURTAKAS:
             drho -= prm.hydro * zij
-        psi = 2.0 * prm.delta * hij * prm.c0 * drho * fac * r2 * inv_d
-        d_i = -psi * mj / rhoj
-        d_j = psi * mi / rhoi
+        psi = prm.diffuse * hij * drho * fac
+        d_i = -psi * mj
+        d_j = psi * mi
     return pij * fac, fac * vdotr, d_i, d_j, inside * mu, inside * inv_rho * norm * ihd * shape_of(kid, q)
 
 
