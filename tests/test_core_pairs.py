@@ -152,9 +152,9 @@ def _reference_rates(s, pos=None, vel=None, rho=None):
         if sch.diffusion == "fourtakas":
             dr = dr - st.rho0 * st.g * d[..., -1] / st.c0 ** 2  # hydrostatic part, linearised eq. 17
         rdotg = (-d * grad).sum(axis=-1)  # r_ji . grad_i W
-        # psi_ij = 2 (rho^T_j - rho^T_i) r_ji / r^2, V_j = m_j / rho_j to first order in rho_j / rho0 - 1
-        vol = m / st.rho0 * (2.0 - rho / st.rho0)
-        drho += (2.0 * st.delta * hij * st.c0 * dr * rdotg / np.maximum(r2, 1e-24) * vol[None, :] * pairs).sum(axis=1)
+        vol = m / st.rho0 * (2.0 - rho / st.rho0)  # V_j = m_j / rho_j to first order in rho_j / rho0 - 1
+        drho += (2.0 * st.delta * hij * st.c0 * dr * rdotg / (r2 + 0.01 * hij * hij) * vol[None, :]
+                 * pairs).sum(axis=1)
     ff = near & fluid[None, :] & fluid[:, None]
     xsph = vel - st.xsph_eps * (m[None, :, None] * np.where(ff, wij / rho_ij, 0.0)[..., None] * v).sum(axis=1)
     return acc, drho, xsph

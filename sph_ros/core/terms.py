@@ -76,15 +76,15 @@ def _pair_terms(r2, r, inv_r, ih, inv_d, inv_rho, hij, vdotr, zij, rhoi, rhoj, p
     d_i = 0.0
     d_j = 0.0
     if diff == FOURTAKAS or (diff == MOLTENI and both_fluid):
-        # delta-SPH: D_i += 2 delta h c0 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W) / r^2 V_j (Molteni &
-        # Colagrossi 2009) = -2 delta h c0 (...) fac V_j: the r^2 cancels (fac is finite at r = 0 for both
-        # kernels), so no eta^2 and nothing waits on the pair's division. Fourtakas et al. (2019) remove the
+        # delta-SPH: D_i += 2 delta h c0 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W) / (r^2 + eta^2) V_j
+        # (Molteni & Colagrossi 2009), with r_ji . grad_i W = -fac r^2; Fourtakas et al. (2019) remove the
         # hydrostatic part, linearised: rho^H_ji = rho0 g z_ij / c0^2 (eq. 17 to first order). V_j = m_j /
-        # rho_j to first order in e = rho_j / rho0 - 1, m_j (1 - e) / rho0 (off by e^2: 0.25 % at 5 %).
+        # rho_j to first order in e = rho_j / rho0 - 1, m_j (1 - e) / rho0 (off by e^2: 0.25 % at 5 %): the
+        # term has no division of its own.
         drho = rhoj - rhoi
         if diff == FOURTAKAS:
             drho -= prm.hydro * zij
-        psi = prm.diffuse * hij * drho * fac
+        psi = prm.diffuse * hij * drho * fac * r2 * inv_d
         d_i = -psi * mj * (2.0 - rhoj / prm.rho0)  # -psi V_j rho0
         d_j = psi * mi * (2.0 - rhoi / prm.rho0)
     return pij * fac, fac * vdotr, d_i, d_j, inside * mu, inside * inv_rho * norm * ihd * shape_of(kid, q)
