@@ -39,9 +39,9 @@ room and kept only if near; a ghost in a cell with no fluid in the 3^dim cells a
 scan, and each column of 3 cells about a wet one is scanned only over the slices of its cells (ZBINS a cell
 along the last axis, sorted so by the NeighbourList) within the reach left at the column's distance across:
 a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. The values' loop over them is branch-free,
-which LLVM vectorises. Scanning the ghost's 3^dim cells at every rate
-evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles and 1.51x at 51 104
-(docs/performance.md).
+which LLVM vectorises with AVX-512 gathers (with AVX2 only it stays scalar). Scanning the ghost's 3^dim
+cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles
+and 1.51x at 51 104 (docs/performance.md).
 """
 import math
 
