@@ -38,8 +38,10 @@ in the same blocks (the last rebuild's), each candidate written to the row's nex
 room and kept only if near; a ghost in a cell with no fluid in the 3^dim cells about it is dry without a
 scan, and each column of 3 cells about a wet one is scanned only over the slices of its cells (ZBINS a cell
 along the last axis, sorted so by the NeighbourList) within the reach left at the column's distance across:
-a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. The values' loop over them is branch-free,
-which LLVM vectorises with AVX-512 gathers (with AVX2 only it stays scalar). Scanning the ghost's 3^dim
+a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. Each ghost's neighbours are first copied into
+contiguous scratch rows, so that the sums' loop, branch-free, vectorises without gathers: with AVX2 only
+(no gathers worth using) it had stayed scalar, and the values took 7.9-8.3 ms a rate evaluation on the
+bench's 3D state against 4.3-4.5 ms now (docs/performance.md, session of 2026-12-25). Scanning the ghost's 3^dim
 cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles
 and 1.51x at 51 104 (docs/performance.md).
 """
@@ -162,7 +164,7 @@ def _compile(kernel, dim):
 
     @njit(parallel=True, fastmath=True, cache=True)
     def ghost_values(n_fluid, bounds, first, count, nbr, pos, vel, rho, mass, h, normal, depth, kind, body, speed, rho0,
-                     hydro, velocity_mode, dry_share, wet_share, face_rho, imposed):
+                     hydro, velocity_mode, dry_share, wet_share, face_rho, imposed, width):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
@@ -179,6 +181,9 @@ def _compile(kernel, dim):
         cg = cw * ih  # grad_g W_gj = -cg f'(q) (x_j - x_g) / r
         reach2 = (support * h[0]) ** 2
         for blk in prange(bounds.shape[0] - 1):
+            # each ghost's neighbours, gathered into rows of one block's scratch (width: the longest list): the
+            # sums' loop then reads contiguous rows, which LLVM vectorises without gathers
+            ex, ey, ez, mm, rr, ww = np.empty((6, width))
             for i in range(bounds[blk], bounds[blk + 1]):
                 ux = speed[body[i]] if kind[i] == PISTON else 0.0  # the wall's velocity (along x)
                 k0 = first[i - n_fluid]
@@ -203,24 +208,32 @@ def _compile(kernel, dim):
                 u0 = u1 = u2 = 0.0  # sum m f'/r e             (r[1:] / -cg)
                 m00 = m01 = m02 = m11 = m12 = m22 = 0.0  # sum m f'/r e e^T / rho   (a[1:, 1:] / -cg)
                 v0 = v1 = v2 = 0.0  # sum m f v / rho
-                for k in range(k0, k1):
-                    j = nbr[k]
-                    e0 = pos[j, 0] - g0
-                    e1 = pos[j, 1] - g1
+                n = k1 - k0
+                for k in range(n):
+                    j = nbr[k0 + k]
+                    ex[k] = pos[j, 0] - g0
+                    ey[k] = pos[j, 1] - g1
+                    ez[k] = pos[j, -1] - g2
+                    mm[k] = mass[j]
+                    rr[k] = rho[j]
+                for k in range(n):
+                    e0 = ex[k]
+                    e1 = ey[k]
                     dist2 = e0 * e0 + e1 * e1
                     e2 = 0.0
                     if three:
-                        e2 = pos[j, 2] - g2
+                        e2 = ez[k]
                         dist2 += e2 * e2
                     # branch-free: both shapes are 0 beyond the support, and at r = 0 (a ghost on a
                     # particle) f'/r is finite for Wendland C2 and 0 for the cubic spline (f'(0) = 0)
                     dist = math.sqrt(dist2)
                     qg = dist * ih
-                    mj = mass[j]
+                    mj = mm[k]
                     fw = mj * shape_of(kid, qg)
-                    vj = 1.0 / rho[j]
+                    vj = 1.0 / rr[k]
                     fr = mj * dshape_over_r(kid, qg, ih, 1.0 / max(dist, 1e-30))
                     vw = vj * fw
+                    ww[k] = vw
                     vf = vj * fr
                     sw += fw
                     svw += vw
@@ -240,11 +253,13 @@ def _compile(kernel, dim):
                         m02 += vf * e0 * e2
                         m12 += vf * e1 * e2
                         m22 += vf * e2 * e2
-                    if velocity_mode > 0:
-                        v0 += vw * vel[j, 0]
-                        v1 += vw * vel[j, 1]
+                if velocity_mode > 0:
+                    for k in range(n):
+                        j = nbr[k0 + k]
+                        v0 += ww[k] * vel[j, 0]
+                        v1 += ww[k] * vel[j, 1]
                         if three:
-                            v2 += vw * vel[j, 2]
+                            v2 += ww[k] * vel[j, 2]
                 if cw * svw < dry_share:  # the Shepard sum sum V W: too little water at the ghost
                     face_rho[i] = np.nan
                     rho[i] = max(rho[i], rho0)
@@ -308,6 +323,7 @@ class GhostPass:
         self.first = np.zeros(0, np.int64)  # ... from here on
         self.nbr = np.zeros(0, np.int32)
         self.bounds = np.zeros(BLOCKS + 1, np.int64)  # block k: boundary rows bounds[k]:bounds[k + 1]
+        self.width = 0  # the longest list: the values' scratch rows
         self.runs = self.sides = None  # the grid's columns of cells (_runs), with the first rebuild
         self.compiled = None
 
@@ -372,6 +388,7 @@ class GhostPass:
         if np.any(self.count > self.cap):
             self._room(self.count + np.maximum(self.count // 2, 32))
             self.compiled[0](*args, self.first, self.cap, self.nbr, self.count)
+        self.width = int(self.count.max()) if nb else 0
         done = np.cumsum(self.count + 1)
         total = done[-1] if nb else 0
         self.bounds[:] = n_fluid + np.searchsorted(done, total * np.arange(BLOCKS + 1) / BLOCKS, side="right")
@@ -381,7 +398,7 @@ class GhostPass:
         ghost imposed the density (imposed)."""
         self.compiled[1](n_fluid, self.bounds, self.first, self.count, self.nbr, p.pos, p.vel, p.rho, p.mass, p.h,
                          p.normal, p.depth, p.kind, p.body, speed, rho0, hydro, velocity_mode, dry_share, wet_share,
-                         face_rho, imposed)
+                         face_rho, imposed, self.width)
 
 
 def build(kernel):
