@@ -41,9 +41,9 @@ along the last axis, sorted so by the NeighbourList) within the reach left at th
 a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. Each ghost's neighbours are first copied into
 contiguous scratch rows, so that the sums' loop, branch-free, vectorises without gathers: with AVX2 only
 (no gathers worth using) it had stayed scalar, and the values took 7.9-8.3 ms a rate evaluation on the
-bench's 3D state against 4.3-4.5 ms now (docs/performance.md, session of 2026-12-25). Scanning the ghost's 3^dim
-cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles
-and 1.51x at 51 104 (docs/performance.md).
+bench's 3D state against 4.3-4.5 ms now (docs/performance.md, session of 2026-12-25). Scanning the
+ghost's 3^dim cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of
+10 688 particles and 1.51x at 51 104 (docs/performance.md).
 """
 import math
 
