@@ -213,7 +213,8 @@ def _compile(kernel, dim):
                     j = nbr[k0 + k]
                     ex[k] = pos[j, 0] - g0
                     ey[k] = pos[j, 1] - g1
-                    ez[k] = pos[j, -1] - g2
+                    if three:
+                        ez[k] = pos[j, 2] - g2
                     mm[k] = mass[j]
                     rr[k] = rho[j]
                 for k in range(n):
