@@ -69,6 +69,7 @@ def _coarse_state(dim, dx_c, out):
     if path.exists():
         z = np.load(path)
         return z["pos"], z["vel"], z["rho"]
+    path.parent.mkdir(parents=True, exist_ok=True)
     s = Solver(build_setup(load_scene(SCENES[dim], [f"resolution.dx={dx_c}"])))
     while s.t < T_FLOW[dim]:
         s.step()
