@@ -197,19 +197,38 @@ def test_unstable_dt_runs_only_when_allowed_and_warns():
         load_scene(copy.deepcopy(BASE), ["time.dt=0.01", "time.allow_unstable_dt=true"])
 
 
-def test_mdbc_without_density_diffusion_warns():
-    """docs/stability.md: under mDBC with no density diffusion still water starts to move (18 % of sqrt(g H)
-    under the seed's scheme); the scene loads, with a warning that says what to use instead."""
+def test_mdbc_first_order_without_density_diffusion_warns():
+    """docs/stability.md: under mDBC's first-order interpolation with no density diffusion still water starts
+    to move (18 % of sqrt(g H) under the seed's scheme); such a scene loads, with a warning that says what to
+    use instead. The default interpolation without density diffusion (shepard) does not warn."""
     import warnings
 
     from sph_ros.scene.checks import SchemeWarning
 
-    with pytest.warns(SchemeWarning, match="density diffusion"):
-        load_scene(copy.deepcopy(BASE), ["boundary.method=mdbc", "physics.profile=seed"])
+    with pytest.warns(SchemeWarning, match="shepard"):
+        load_scene(copy.deepcopy(BASE), ["boundary.method=mdbc", "physics.profile=seed",
+                                         "boundary.interpolation=first_order"])
     with warnings.catch_warnings():
         warnings.simplefilter("error", SchemeWarning)
+        load_scene(copy.deepcopy(BASE), ["boundary.method=mdbc", "physics.profile=seed"])
         load_scene(copy.deepcopy(BASE), ["boundary.method=mdbc", "physics.profile=modern"])
         load_scene(copy.deepcopy(BASE), ["physics.profile=seed"])
+
+
+@pytest.mark.parametrize("overrides,layout,interpolation", [
+    (["physics.profile=seed"], "staggered", "shepard"),  # dbc: the profile's layout
+    (["physics.profile=seed", "boundary.method=mdbc"], "lattice", "shepard"),
+    (["physics.profile=seed", "boundary.method=mdbc", "physics.density_diffusion=0.1"], "lattice", "first_order"),
+    (["physics.profile=modern", "boundary.method=mdbc"], "lattice", "first_order"),
+    (["physics.profile=modern", "boundary.method=mdbc", "physics.density_diffusion=0"], "lattice", "shepard"),
+    (["physics.profile=seed", "boundary.method=mdbc", "boundary.layout=staggered",
+      "boundary.interpolation=first_order", "physics.density_diffusion=0.1"], "staggered", "first_order"),
+])
+def test_mdbc_layout_and_interpolation_defaults(overrides, layout, interpolation):
+    """scene/profiles.py: under mDBC a null layout is lattice and a null interpolation follows the density
+    diffusion (first_order with it, shepard without); a field the scene sets is its own."""
+    sc = load_scene(copy.deepcopy(BASE), overrides)
+    assert (sc.boundary.layout, sc.boundary.interpolation) == (layout, interpolation)
 
 
 # --- the file itself: size, encoding, duplicate keys, aliases, depth ------------------------------------

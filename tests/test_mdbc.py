@@ -4,8 +4,9 @@ over every fluid particle, and the boundary pressures of a tank at rest against 
 The reference is written from the paper's equations with numpy (no cell grid, no blocks): the first-
 order corrected system at the ghost node x_g = x_b + 2 d_b n_b, solved with numpy's solver, the value
 extrapolated back to the particle and to its face, floored at rho0, or where the system's determinant is
-under the gate DET_LIMIT the Shepard value, which stands at the water's centroid about the ghost, carried
-to the ghost and back by the hydrostatic gradient -rho0 g / c0^2 along z; a ghost node whose Shepard sum
+under the gate DET_LIMIT (and everywhere under `boundary.interpolation: shepard`) the Shepard value, which
+stands at the water's centroid about the ghost, carried to the ghost and back by the Tait column's
+hydrostatic column through it, (rho/rho0)^(gamma-1) linear in z; a ghost node whose Shepard sum
 is under the dry share keeps the particle's dynamic density, floored at rho0, and one under the wet share
 (a ghost by the free surface) gives the face its value and leaves the particle its dynamic density.
 Agreement to round-off (1e-9 relative).
@@ -58,25 +59,29 @@ def _reference(s):
         rhs = np.concatenate([[(m * w).sum()], (m[:, None] * grad).sum(axis=0)])
         if a[0, 0] < MDBC_DRY:
             continue
-        if abs(np.linalg.det(a)) >= DET_LIMIT:
+        if s.setup.boundary_interpolation == "first_order" and abs(np.linalg.det(a)) >= DET_LIMIT:
             sol = np.linalg.solve(a, rhs)
-            rg, g = sol[0], sol[1:]
-        else:
-            hydro = s.prm.rho0 * s.prm.g / s.prm.c0 ** 2
-            centroid = a[0, 1:] / a[0, 0]  # sum V W e / sum V W
-            g = np.zeros(dim)
-            g[-1] = -hydro
-            rg = rhs[0] / a[0, 0] - centroid @ g
-        back = -2.0 * p.depth[b] * p.normal[b] @ g
-        face[k] = max(rg + 0.5 * back, s.setup.rho0)
+            back = -2.0 * p.depth[b] * p.normal[b] @ sol[1:]
+            r_face, r_part = sol[0] + 0.5 * back, sol[0] + back
+        else:  # Shepard: from the water's centroid along the Tait column, (rho/rho0)^(gamma-1) linear in z
+            shepard, gam, rho0 = rhs[0] / a[0, 0], s.setup.gamma, s.prm.rho0
+            zc = a[0, -1] / a[0, 0]  # the centroid's height over the ghost: sum V W e_z / sum V W
+            dz_face, dz_part = -p.depth[b] * p.normal[b, -1] - zc, -2.0 * p.depth[b] * p.normal[b, -1] - zc
+            u = (shepard / rho0) ** (gam - 1.0)
+            slope = (gam - 1.0) * s.prm.g / s.prm.c0 ** 2
+            r_face, r_part = (rho0 * (u - slope * dz) ** (1.0 / (gam - 1.0)) for dz in (dz_face, dz_part))
+        face[k] = max(r_face, s.setup.rho0)
         if a[0, 0] >= MDBC_WET:  # else a ghost by the free surface: the particle keeps its dynamic density
-            rho[k] = max(rg + back, s.setup.rho0)
+            rho[k] = max(r_part, s.setup.rho0)
     return rho, face
 
 
+@pytest.mark.parametrize("interpolation", ["first_order", "shepard"])
 @pytest.mark.parametrize("scene,kernel", [(TANK, "cubic_spline"), (TANK, "wendland_c2"), (TANK_3D, "wendland_c2")])
-def test_ghost_interpolation_matches_direct_evaluation(scene, kernel):
-    s = Solver(build_setup(load_scene(scene, [f"resolution.kernel={kernel}"])))
+def test_ghost_interpolation_matches_direct_evaluation(scene, kernel, interpolation):
+    s = Solver(build_setup(load_scene(scene, [f"resolution.kernel={kernel}", "physics.density_diffusion=0.1",
+                                              "physics.diffusion_variant=fourtakas",
+                                              f"boundary.interpolation={interpolation}"])))
     for _ in range(30):  # a collapsing column: wet, dry and partly wet ghosts
         s.step()
     s._boundary_values()
@@ -139,9 +144,12 @@ def _bottom_ratios(s, rho0=1000.0, g=9.81, H=0.3):
 
 @pytest.mark.parametrize("profile", ["seed", "modern"])
 def test_boundary_pressure_from_a_hydrostatic_field_is_hydrostatic(profile):
-    # At t = 0 the water holds the hydrostatic density (seed eq. 17): the corrected interpolation is exact
-    # for a linear density, and the Tait profile's curvature rho'' = -(6/49) rho0 (rho0 g / B)^2 over the
-    # 2 d_b of the extrapolation adds about 0.05 % of rho0 g H at dx = 2 cm: within 0.1 %.
+    # At t = 0 the water holds the hydrostatic density (seed eq. 17): the corrected interpolation (the
+    # modern profile's) is exact for a linear density, and the Tait profile's curvature rho'' = -(6/49) rho0
+    # (rho0 g / B)^2 over the 2 d_b of the extrapolation adds about 0.05 % of rho0 g H at dx = 2 cm; the
+    # Shepard value (the seed's, without density diffusion) is carried along the column at rest, dP = -rho g
+    # dz, where eq. 17 has dP = -rho0 g dz: over a carry of about 1.5 dx they part by g H / c0^2 = 1 % of
+    # its pressure change, about 0.1 % of rho0 g H at the bed. Within 0.1 %.
     s = Solver(build_setup(load_scene(FULL_TANK, [f"physics.profile={profile}", "boundary.method=mdbc"])))
     rows, faces = _bottom_ratios(s)
     assert len(rows) > 20

@@ -11,9 +11,10 @@ fluid around x_g gives the density there and its gradient by a first-order corre
 a (d+1) x (d+1) system solved in closed form (the Schur complement on its symmetric gradient block,
 branch-free: the pass 10 % faster than by Gauss elimination on a 3D dam break); where it is ill-conditioned
 (|det| below DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard
-value sum m W / sum V W is taken with no gradient (without the gate, the extrapolation from a thin layer
-over the beach of the stability suite's flume gave boundary densities of 2 rho0 and shot fluid particles off
-at 30-260 m/s), and where the ghost sees almost no fluid the particle stays a dynamic (DBC) one, its density
+value sum m W / sum V W is taken with no gradient, as the density at the water's centroid about the ghost,
+carried from there to the face and the particle along the Tait column at rest through it (without the gate,
+the extrapolation from a thin layer over the beach of the stability suite's flume gave boundary densities of
+2 rho0 and shot fluid particles off at 30-260 m/s), and where the ghost sees almost no fluid the particle stays a dynamic (DBC) one, its density
 floored at rho0 as well. Where its Shepard sum is under the wet share (solver.MDBC_WET, 0.7 of a full
 support: a ghost by the free surface) the face still takes the ghost's value, but the particle keeps its
 dynamic density: imposed there, the extrapolation through the deeper water set the wall beside the water's
@@ -22,10 +23,14 @@ pushed the top particle off each side wall (still water at 2.55 % of sqrt(g H), 
 dynamic density, docs/stability.md). The boundary particle gets the value extrapolated back to itself, rho_b
 = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull the water: DualSPHysics
 does the same), and the face the value at the face point x_b + d_b n_b, which is what the force on a solid
-is computed from. Optionally the velocity is extrapolated too: no-slip v_b = 2 v_wall - v_g, free-slip v_b =
-v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion in v_wall.
+is computed from. With `boundary.interpolation: shepard` (the default without density diffusion,
+scene/profiles.py) every ghost takes the Shepard value so carried, and the gradient rows are not computed:
+the gradient of a density field that no diffusion smooths is mostly its particle noise, and extrapolated over
+2 d_b it set the seed's still water moving at 18 % of sqrt(g H), against 0.66 % with the Shepard values
+(docs/stability.md). Optionally the velocity is extrapolated too: no-slip v_b = 2 v_wall - v_g, free-slip
+v_b = v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion in v_wall.
 
-The pass is compiled per kernel and dimension (constants of the code, as in the pair loops). Fluid particles
+The pass is compiled per kernel, dimension and interpolation (constants of the code, as in the pair loops). Fluid particles
 share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's factors alpha_D
 h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per pair, and a pair
 costs one division, for 1/rho_j (two with the cubic spline, whose f'/r needs 1/r). With every neighbour
@@ -56,6 +61,7 @@ from .neighbours import ONE, TWO, cell_of, rows_flat
 from .particles import PISTON
 
 VELOCITY = ("wall", "no_slip", "free_slip")  # boundary.velocity
+INTERPOLATION = ("first_order", "shepard")  # boundary.interpolation
 DET_LIMIT = 1e-3  # |det| of the ghost's moment matrix below which its Shepard value is taken (DualSPHysics' default)
 ZBINS = 4  # slices of a cell along the last axis the ghosts' scans skip out of reach (NeighbourList zbins)
 BLOCKS = 64  # runs of boundary rows of about equal work, shared between the threads
@@ -88,9 +94,21 @@ def _corrected(three, a, sa, sb, sc, ta, tb, tc, r0, ra, rb, rc, ma, mb, mc, md,
     return det * (detm != 0.0), rho, im * (z0 - y0 * rho), im * (z1 - y1 * rho), im * (z2 - y2 * rho)
 
 
-def _compile(kernel, dim):
+@njit(cache=True, inline="always")
+def _tait_column(rho_c, dz, rho0, hydro, gamma):
+    """The density dz above a point of density rho_c in water at rest under eq. 14: dP = -rho g dz with
+    P = B ((rho/rho0)^gamma - 1) integrates to (rho/rho0)^(gamma-1) = (rho_c/rho0)^(gamma-1) - (gamma - 1)
+    (hydro / rho0) dz (hydro = rho0 g / c0^2; rho_c exp(-(hydro / rho0) dz) for gamma = 1)."""
+    k = hydro / rho0 * dz
+    if gamma == 1.0:
+        return rho_c * math.exp(-k)
+    u = (rho_c / rho0) ** (gamma - 1.0) - (gamma - 1.0) * k
+    return rho0 * max(u, 0.0) ** (1.0 / (gamma - 1.0))
+
+
+def _compile(kernel, dim, first_order):
     """(ghost_lists, ghost_values) for one kernel and dimension, compiled once per process."""
-    key = (kernel.name, dim)
+    key = (kernel.name, dim, first_order)
     if key in _CACHE:
         return _CACHE[key]
     kid, norm, support = kernel.kid, kernel.norm(dim), kernel.support
@@ -164,7 +182,7 @@ def _compile(kernel, dim):
 
     @njit(parallel=True, fastmath=True, cache=True)
     def ghost_values(n_fluid, bounds, first, count, nbr, pos, vel, rho, mass, h, normal, depth, kind, body, speed, rho0,
-                     hydro, velocity_mode, dry_share, wet_share, face_rho, imposed, width):
+                     hydro, gamma, velocity_mode, dry_share, wet_share, face_rho, imposed, width):
         """Density (and, with velocity_mode 1 no-slip / 2 free-slip, velocity) of every boundary particle
         from its ghost node; face_rho gets the density at the particle's face point. A ghost node whose
         Shepard sum sum V W is below dry_share (1 for a full support) counts as dry: face_rho is NaN there
@@ -172,8 +190,8 @@ def _compile(kernel, dim):
         covered faces where no water reaches the ghost still push back. Below wet_share (a ghost by a free
         surface) the face still gets the ghost's value but the particle keeps its dynamic density: imposed[i]
         is 1 where the ghost set the particle's density, else 0. The wall velocity is the
-        piston's speed along x for piston particles, else zero. hydro: rho0 g / c0^2, the hydrostatic density
-        gradient (along -z) a Shepard value is carried by."""
+        piston's speed along x for piston particles, else zero. hydro: rho0 g / c0^2, and gamma: eq. 14's
+        exponent, for the Tait column a Shepard value is carried along (_tait_column)."""
         if digest == 0:  # never: keeps the sources' digest in this closure's cache key
             return
         ih = 1.0 / h[0]  # every fluid particle's smoothing length
@@ -232,28 +250,30 @@ def _compile(kernel, dim):
                     mj = mm[k]
                     fw = mj * shape_of(kid, qg)
                     vj = 1.0 / rr[k]
-                    fr = mj * dshape_over_r(kid, qg, ih, 1.0 / max(dist, 1e-30))
                     vw = vj * fw
                     ww[k] = vw
-                    vf = vj * fr
                     sw += fw
                     svw += vw
                     s0 += vw * e0
                     s1 += vw * e1
-                    t0 += vf * e0
-                    t1 += vf * e1
-                    u0 += fr * e0
-                    u1 += fr * e1
-                    m00 += vf * e0 * e0
-                    m01 += vf * e0 * e1
-                    m11 += vf * e1 * e1
                     if three:
                         s2 += vw * e2
-                        t2 += vf * e2
-                        u2 += fr * e2
-                        m02 += vf * e0 * e2
-                        m12 += vf * e1 * e2
-                        m22 += vf * e2 * e2
+                    if first_order:  # the gradient rows (a constant of the compiled code)
+                        fr = mj * dshape_over_r(kid, qg, ih, 1.0 / max(dist, 1e-30))
+                        vf = vj * fr
+                        t0 += vf * e0
+                        t1 += vf * e1
+                        u0 += fr * e0
+                        u1 += fr * e1
+                        m00 += vf * e0 * e0
+                        m01 += vf * e0 * e1
+                        m11 += vf * e1 * e1
+                        if three:
+                            t2 += vf * e2
+                            u2 += fr * e2
+                            m02 += vf * e0 * e2
+                            m12 += vf * e1 * e2
+                            m22 += vf * e2 * e2
                 if velocity_mode > 0:
                     for k in range(n):
                         j = nbr[k0 + k]
@@ -269,27 +289,33 @@ def _compile(kernel, dim):
                         vel[i, 0] = ux
                     continue
                 rg = sw / svw  # Shepard: sum m W / sum V W
-                # the moment system A_g (rho_g, grad rho_g) = b_g of the module docstring, m (A_g, b_g) in
-                # the kernel's own units (cw for row 0, -cg for the gradient rows)
-                det, rho_c, gx, gy, gz = _corrected(three, cw * svw, cw * s0, cw * s1, cw * s2, -cg * t0, -cg * t1,
-                                                    -cg * t2, cw * sw, -cg * u0, -cg * u1, -cg * u2, -cg * m00,
-                                                    -cg * m01, -cg * m02, -cg * m11, -cg * m12, -cg * m22)
+                det = rho_c = gx = gy = gz = 0.0  # set under first_order only
+                if first_order:
+                    # the moment system A_g (rho_g, grad rho_g) = b_g of the module docstring, m (A_g, b_g) in
+                    # the kernel's own units (cw for row 0, -cg for the gradient rows)
+                    det, rho_c, gx, gy, gz = _corrected(three, cw * svw, cw * s0, cw * s1, cw * s2, -cg * t0,
+                                                        -cg * t1, -cg * t2, cw * sw, -cg * u0, -cg * u1, -cg * u2,
+                                                        -cg * m00, -cg * m01, -cg * m02, -cg * m11, -cg * m12,
+                                                        -cg * m22)
                 # first-order correction where the moment matrix is well conditioned, |det A_g| >= DET_LIMIT,
-                # else the Shepard value (English et al. 2022; DualSPHysics' determlimit)
-                if abs(det) >= DET_LIMIT:
-                    rg = rho_c
+                # else (and always under `shepard`) the Shepard value (English et al. 2022; DualSPHysics'
+                # determlimit)
+                if first_order and abs(det) >= DET_LIMIT:
                     back = -twice * (n0 * gx + n1 * gy + (n2 * gz if three else 0.0))  # (x_b - x_g) . grad rho
+                    r_face = rho_c + 0.5 * back
+                    r_part = rho_c + back
                 else:
                     # the Shepard value stands at the water's centroid about the ghost, offset c = sum V W e /
-                    # sum V W: carried to the ghost, and on to the particle, by the hydrostatic gradient
-                    # -rho0 g / c0^2 along z (Fourtakas' linearisation of eq. 17), rho_g = rho_S + hydro c_z.
-                    # A ghost above the surface or by a corner then reads the surface's density, not the
-                    # mean of the deeper water under it (which pushed the top particle off the side walls)
-                    rg += hydro * (s2 if three else s1) / svw
-                    back = twice * n2 * hydro
-                face_rho[i] = max(rg + 0.5 * back, rho0)
+                    # sum V W, and is carried from there to the face and to the particle along the Tait
+                    # column through it (_tait_column). A ghost above the surface or by a corner then reads
+                    # the surface's density, not the mean of the deeper water under it (which pushed the top
+                    # particle off the side walls)
+                    cz = (s2 if three else s1) / svw
+                    r_face = _tait_column(rg, -0.5 * twice * n2 - cz, rho0, hydro, gamma)
+                    r_part = _tait_column(rg, -twice * n2 - cz, rho0, hydro, gamma)
+                face_rho[i] = max(r_face, rho0)
                 if cw * svw >= wet_share:
-                    rho[i] = max(rg + back, rho0)
+                    rho[i] = max(r_part, rho0)
                     imposed[i] = 1
                 else:  # a ghost by the free surface: the particle's own (DBC) density balances the top row
                     rho[i] = max(rho[i], rho0)
@@ -317,7 +343,7 @@ class GhostPass:
     """mDBC's ghost-node pass of one solver: `rebuild` with every neighbour rebuild (each ghost's list of
     fluid neighbours and the share-out of the rows), then a call with every rate evaluation."""
 
-    def __init__(self, kernel):
+    def __init__(self, kernel, first_order=True):
         self.kernel = kernel
         self.count = np.zeros(0, np.int64)  # per boundary row: the fluid particles in its ghost's list
         self.cap = np.zeros(0, np.int64)  # the room each row's list has in nbr ...
@@ -327,6 +353,7 @@ class GhostPass:
         self.width = 0  # the longest list: the values' scratch rows
         self.runs = self.sides = None  # the grid's columns of cells (_runs), with the first rebuild
         self.compiled = None
+        self.first_order = first_order
 
     def _room(self, cap):
         """Lay the rows' lists out with room for cap entries each."""
@@ -368,7 +395,7 @@ class GhostPass:
         rebuilds of a flowing 3D dam break); a row that outgrew its room makes a second scan, with every
         row's room laid out anew."""
         if self.compiled is None:
-            self.compiled = _compile(self.kernel, p.dim)
+            self.compiled = _compile(self.kernel, p.dim, self.first_order)
             self.runs, self.sides = self._runs(nl.grid)
         nb = n_active - n_fluid
         if self.count.shape[0] != nb:  # the work of each row is not known yet: equal shares
@@ -394,14 +421,17 @@ class GhostPass:
         total = done[-1] if nb else 0
         self.bounds[:] = n_fluid + np.searchsorted(done, total * np.arange(BLOCKS + 1) / BLOCKS, side="right")
 
-    def __call__(self, n_fluid, p, speed, rho0, hydro, velocity_mode, dry_share, wet_share, face_rho, imposed):
+    def __call__(self, n_fluid, p, speed, rho0, hydro, gamma, velocity_mode, dry_share, wet_share, face_rho,
+                 imposed):
         """Every boundary row's density (velocity with velocity_mode > 0), face density, and whether the
         ghost imposed the density (imposed)."""
         self.compiled[1](n_fluid, self.bounds, self.first, self.count, self.nbr, p.pos, p.vel, p.rho, p.mass, p.h,
-                         p.normal, p.depth, p.kind, p.body, speed, rho0, hydro, velocity_mode, dry_share, wet_share,
+                         p.normal, p.depth, p.kind, p.body, speed, rho0, hydro, gamma, velocity_mode, dry_share,
+                         wet_share,
                          face_rho, imposed, self.width)
 
 
-def build(kernel):
-    """A solver's mDBC pass for this kernel (the compiled code is shared between solvers)."""
-    return GhostPass(kernel)
+def build(kernel, first_order=True):
+    """A solver's mDBC pass for this kernel, with the first-order correction or (first_order False) the
+    Shepard value only (the compiled code is shared between solvers)."""
+    return GhostPass(kernel, first_order)

@@ -39,6 +39,7 @@ class SolverSetup:
     integrator: str = "predictor_corrector"  # core/stepping.py
     boundary: str = "dbc"  # dynamic boundary particles (seed), or "mdbc" (core/mdbc.py)
     boundary_velocity: str = "wall"  # mdbc: the wall's own velocity, or "no_slip" / "free_slip" extrapolated
+    boundary_interpolation: str = "first_order"  # mdbc: the ghost's value to first order, or "shepard"
     density_floor: bool = False  # boundary particles' density never below rho0: a wall pushes, never pulls
     verlet_steps: int = 40  # Verlet: a first-order step every this many steps
     rho_band: tuple = (0.5, 2.0)  # allowed rho/rho0 before the run is stopped
@@ -110,7 +111,8 @@ class Solver:
         self.grid = Grid(setup.domain_lo, setup.domain_hi, support + self.skin)
         self.prm = setup.params()
         # mDBC's ghost-node interpolation is compiled only when the scene asks for it
-        self.ghost = mdbc.build(self.kernel) if setup.boundary == "mdbc" else None
+        self.ghost = (mdbc.build(self.kernel, setup.boundary_interpolation == "first_order")
+                      if setup.boundary == "mdbc" else None)
         self.velocity_mode = mdbc.VELOCITY.index(setup.boundary_velocity)
         self.relaxing = bool(parts.relax.any())
         self.solids = setup.solids if setup.solids is not None else SolidRegions.none(self.dim)  # for the guard
@@ -211,8 +213,8 @@ class Solver:
 
     def _boundary_values(self):
         """mDBC: every boundary particle's density (and velocity, if asked) from its ghost node."""
-        self.ghost(self.n_fluid, self.p, self.speed, self.setup.rho0, self.prm.hydro, self.velocity_mode, MDBC_DRY,
-                   MDBC_WET, self.face_rho, self.imposed)
+        self.ghost(self.n_fluid, self.p, self.speed, self.setup.rho0, self.prm.hydro, self.setup.gamma,
+                   self.velocity_mode, MDBC_DRY, MDBC_WET, self.face_rho, self.imposed)
 
     def face_pressures(self):
         """mDBC: the pressure (eq. 14) at the face point of every active boundary row (NaN for fluid rows)."""

@@ -221,11 +221,11 @@ def _physics(scene, problems):
         elif time.dt > limit:
             warnings.warn(f"time.dt = {time.dt:g} s exceeds the stability limit {limit:.4g} s ({rule}); "
                           f"running anyway (time.allow_unstable_dt: true)", UnstableDtWarning, stacklevel=3)
-    if scene.boundary.method == "mdbc" and not phys.density_diffusion:
-        warnings.warn("boundary.method mdbc without density diffusion (physics.density_diffusion 0): water at rest "
-                      "starts to move (the seed's scheme: 18 % of sqrt(g H) within 10 s, 1.6 % with delta-SPH "
-                      "Fourtakas 0.1, under 1 % with the modern profile; docs/stability.md); mDBC is meant to run "
-                      "with density diffusion (physics.profile modern)", SchemeWarning, stacklevel=3)
+    if scene.boundary.method == "mdbc" and scene.boundary.interpolation == "first_order" and not phys.density_diffusion:
+        warnings.warn("boundary.interpolation first_order without density diffusion (physics.density_diffusion 0): "
+                      "water at rest starts to move (the seed's scheme: 18 % of sqrt(g H) within 10 s, against 0.8 % "
+                      "with boundary.interpolation shepard, the default without density diffusion; "
+                      "docs/stability.md)", SchemeWarning, stacklevel=3)
     if time.dt is not None and time.dt > time.t_end:
         problems.append(("time.dt", f"{time.dt:g} s is longer than time.t_end = {time.t_end:g} s"))
 

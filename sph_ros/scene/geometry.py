@@ -190,7 +190,8 @@ def build_setup(scene):
         xsph_eps=phys.xsph_eps, dp=bld.dx, dt=t.dt, cfl=t.cfl, density=phys.density,
         scheme=scheme_of(scene), delta=phys.density_diffusion, gradient_scale=gradient_scale(scene),
         integrator=t.integrator, verlet_steps=t.verlet_steps, boundary=scene.boundary.method,
-        boundary_velocity=scene.boundary.velocity, density_floor=scene.boundary.density_floor,
+        boundary_velocity=scene.boundary.velocity, boundary_interpolation=scene.boundary.interpolation,
+        density_floor=scene.boundary.density_floor,
         rho_band=tuple(scene.guards.density_band), drives=drives, solids=solid_regions(scene))
 
 

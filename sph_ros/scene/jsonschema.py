@@ -19,6 +19,10 @@ PATH = Path(__file__).with_name("scene.schema.json")
 ID = "https://github.com/sph-ros/sph_ros/scene.schema.json"
 TYPES = {float: "number", int: "integer", bool: "boolean", str: "string"}
 PROFILED = {key for fields in PROFILES.values() for key in fields}  # (section, field) a profile fills when null
+NULL_MEANS = {  # fields whose null apply_profile resolves otherwise (scene/profiles.py)
+    ("boundary", "layout"): "null: lattice under boundary.method mdbc, else the value of physics.profile",
+    ("boundary", "interpolation"): "null: first_order with density diffusion, shepard without",
+}
 
 
 def json_schema():
@@ -93,7 +97,10 @@ def _node(spec, path):
             out["type"] = [out["type"], "null"]
         if not out["description"].endswith(" or null"):
             out["description"] += " or null"
-        if tuple(path.split(".")) in PROFILED:
+        key = tuple(path.split("."))
+        if key in NULL_MEANS:
+            out["description"] += f" ({NULL_MEANS[key]})"
+        elif key in PROFILED:
             out["description"] += " (null: the value of physics.profile)"
     if spec.default is not REQUIRED:
         out["default"] = spec.default

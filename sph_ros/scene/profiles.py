@@ -30,6 +30,17 @@ Both take the kernel's own gradient (`resolution.gradient: kernel`): the lattice
 hydrostatic loads under mDBC to second order but raised the quick wall pressure's noise over 0.3 at
 H/40 (docs/validation.md), so it is the scene's choice.
 
+Under `boundary.method: mdbc` two boundary fields left null follow from the scheme rather than from the
+profile (`apply_profile`):
+- `boundary.layout` is `lattice`: mDBC mirrors each boundary particle onto the water's side of its face, and
+  with the walls' rows on the water's lattice the start leaves still water within 0.6 % of sqrt(g H) where the
+  seed's staggered rows gave 1.2 % at the corners (dx = 2 cm, docs/stability.md);
+- `boundary.interpolation` is `first_order` (the ghost's value corrected to first order, English et al.
+  2022) with density diffusion, `shepard` (its Shepard value, carried by the hydrostatic gradient) without:
+  the first-order correction extrapolates the density's gradient over 2 d_b, and without density diffusion
+  that gradient carries the unsmoothed noise of the water's density: under the seed's scheme still water
+  reached 18 % of sqrt(g H) in 10 s with it and stays within 0.8 % with the Shepard value (docs/stability.md).
+
 A field set in the scene (or by an override) wins over its profile.
 """
 from ..core.stepping import acoustic_cfl
@@ -67,11 +78,19 @@ def apply_profile(scene):
     """Fill the scheme fields the scene left null from its profile (in place); returns the scene. A CFL
     number the profile fills in is capped at the integrator's own limit (core/stepping.py acoustic_cfl:
     0.2 for Verlet, whose leapfrog is stable only to 0.2 h / c0), so that choosing the integrator alone
-    never makes the profile's step unstable; a CFL number the scene sets is its own."""
+    never makes the profile's step unstable; a CFL number the scene sets is its own. Under mDBC a null
+    wall layout is `lattice` and a null interpolation follows the density diffusion (module docstring)."""
     from_profile = scene["time"]["cfl"] is None
-    for (section, key), value in PROFILES[scene["physics"]["profile"]].items():
+    profile = PROFILES[scene["physics"]["profile"]]
+    bnd = scene["boundary"]
+    mdbc = (bnd["method"] or profile[("boundary", "method")]) == "mdbc"
+    if mdbc and bnd["layout"] is None:
+        bnd["layout"] = "lattice"
+    for (section, key), value in profile.items():
         if scene[section][key] is None:
             scene[section][key] = value
     if from_profile:
         scene["time"]["cfl"] = min(scene["time"]["cfl"], acoustic_cfl(scene["time"]["integrator"]))
+    if bnd["interpolation"] is None:
+        bnd["interpolation"] = "first_order" if scene["physics"]["density_diffusion"] > 0 else "shepard"
     return scene

@@ -6,7 +6,7 @@ of sections; `Vec()` a list of floats of the scene's dimension (x, z in 2D; x, y
 import math
 import re
 
-from ..core.mdbc import VELOCITY
+from ..core.mdbc import INTERPOLATION, VELOCITY
 from ..core.stepping import INTEGRATORS
 from .profiles import PROFILE_NAMES
 
@@ -139,6 +139,9 @@ SCHEMA = {
         "method": F(str, None, choices=("dbc", "mdbc"), nullable=True),  # null: the profile's
         "velocity": F(str, "wall", choices=VELOCITY),  # mdbc: the wall's, or extrapolated no-slip / free-slip
         "layout": F(str, None, choices=("staggered", "lattice"), nullable=True),  # walls' rows; null: the profile's
+        # mdbc: the ghost's value corrected to first order, or its Shepard value carried hydrostatically; null:
+        # first_order with density diffusion, shepard without (scene/profiles.py apply_profile)
+        "interpolation": F(str, None, choices=INTERPOLATION, nullable=True),
         "density_floor": F(bool, None, nullable=True),  # boundary densities >= rho0; null: the profile's
     },
     "tank": {"min": Vec(None), "max": Vec(None), "walls": ListOf(F(str, choices=WALLS), default=list(WALLS))},

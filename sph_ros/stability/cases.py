@@ -212,11 +212,9 @@ def cases():
     rows.append(Case("seed + mDBC: still water 10 s", "scheme profiles", "still_water",
                      "0.2 m of still water for 10 s under the seed's scheme with mDBC", STABLE,
                      both=["boundary.method=mdbc"], full=["resolution.dx=0.01"], sample_every=0.01, checks=rest,
-                     known="with no density diffusion and alpha = 0.05, mDBC with the walls' own velocity (zero, "
-                           "boundary.velocity: wall) sets the water moving from t = 0.4 s, first over the middle of "
-                           "the floor: 18% of sqrt(gH) at dx = 2 cm and 16.5% at 1 cm, against 0.98% under DBC; "
-                           "with extrapolated free-slip velocities 1.10% (no-slip 5.3%); alpha = 0.2 (0.2%), delta-SPH "
-                           "Fourtakas 0.1 (1.6%) or Wendland C2 at 1.5 dx (1.4%) hold it (docs/stability.md)"))
+                     known_full="at dx = 1 cm the seed's scheme leaves still water moving at 1.7% of sqrt(gH) under "
+                                "mDBC (its Shepard values; 0.66% at 2 cm) as under DBC (1.77%, 1.63% with the walls "
+                                "one lattice: the row 'still water 10 s')"))
     rows.append(Case("1 cm wet bed, 3D", "thin layers", "wet_bed_3d",
                      "3D slice of the seed's 3D case: column onto a 1 cm wet bed, one particle deep", STABLE,
                      full=["resolution.dx=0.005"], checks=(_hammer(10), NO_LEAK)))
