@@ -13,42 +13,42 @@ branch-free: the pass 10 % faster than by Gauss elimination on a 3D dam break); 
 (|det| below DET_LIMIT, as DualSPHysics gates it: a ghost under a thin layer or a free surface) the Shepard
 value sum m W / sum V W is taken with no gradient, as the density at the water's centroid about the ghost,
 carried from there to the face and the particle along the Tait column at rest through it (without the gate,
-the extrapolation from a thin layer over the beach of the stability suite's flume gave boundary densities of
-2 rho0 and shot fluid particles off at 30-260 m/s), and where the ghost sees almost no fluid the particle stays a dynamic (DBC) one, its density
-floored at rho0 as well. Where its Shepard sum is under the wet share (solver.MDBC_WET, 0.7 of a full
-support: a ghost by the free surface) the face still takes the ghost's value, but the particle keeps its
-dynamic density: imposed there, the extrapolation through the deeper water set the wall beside the water's
-top row to the hydrostatic value while that row, short of neighbours above, settled denser, and the two
-pushed the top particle off each side wall (still water at 2.55 % of sqrt(g H), against 0.73 % with the
-dynamic density, docs/stability.md). The boundary particle gets the value extrapolated back to itself, rho_b
-= rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull the water: DualSPHysics
-does the same), and the face the value at the face point x_b + d_b n_b, which is what the force on a solid
-is computed from. With `boundary.interpolation: shepard` (the default without density diffusion,
-scene/profiles.py) every ghost takes the Shepard value so carried, and the gradient rows are not computed:
-the gradient of a density field that no diffusion smooths is mostly its particle noise, and extrapolated over
-2 d_b it set the seed's still water moving at 18 % of sqrt(g H), against 0.66 % with the Shepard values
-(docs/stability.md). Optionally the velocity is extrapolated too: no-slip v_b = 2 v_wall - v_g, free-slip
-v_b = v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion in v_wall.
+the extrapolation from a thin layer over the beach of the stability suite's flume gave boundary densities of 2
+rho0 and shot fluid particles off at 30-260 m/s), and where the ghost sees almost no fluid the particle stays
+a dynamic (DBC) one, its density floored at rho0 as well. Where its Shepard sum is under the wet share
+(solver.MDBC_WET, 0.7 of a full support: a ghost by the free surface) the face still takes the ghost's value,
+but the particle keeps its dynamic density: imposed there, the extrapolation through the deeper water set the
+wall beside the water's top row to the hydrostatic value while that row, short of neighbours above, settled
+denser, and the two pushed the top particle off each side wall (still water at 2.55 % of sqrt(g H), against
+0.73 % with the dynamic density, docs/stability.md). The boundary particle gets the value extrapolated back to
+itself, rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0 (a wall pushes, it does not pull the water:
+DualSPHysics does the same), and the face the value at the face point x_b + d_b n_b, which is what the force
+on a solid is computed from. With `boundary.interpolation: shepard` (the default without density diffusion,
+scene/profiles.py) every ghost takes the Shepard value so carried, and the gradient rows are not computed: the
+gradient of a density field that no diffusion smooths is mostly its particle noise, and extrapolated over 2
+d_b it set the seed's still water moving at 18 % of sqrt(g H), against 0.66 % with the Shepard values
+(docs/stability.md). Optionally the velocity is extrapolated too: no-slip v_b = 2 v_wall - v_g, free-slip v_b
+= v_g - 2 ((v_g - v_wall) . n) n; pistons keep their imposed motion in v_wall.
 
-The pass is compiled per kernel, dimension and interpolation (constants of the code, as in the pair loops). Fluid particles
-share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's factors alpha_D
-h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per pair, and a pair
-costs one division, for 1/rho_j (two with the cubic spline, whose f'/r needs 1/r). With every neighbour
-rebuild (`rebuild`) each ghost gets the list of fluid particles within the kernel's reach plus half the skin
-(plus the skin for a piston's: nothing moves more than half the skin before the next rebuild, so the list
-holds every neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of
-about equal work (list lengths), which the threads share: the boundary rows are sorted by cell, so
-equal-sized runs left one thread with the wet walls and the other with the dry ones. The lists are built
-in the same blocks (the last rebuild's), each candidate written to the row's next slot while the row has
-room and kept only if near; a ghost in a cell with no fluid in the 3^dim cells about it is dry without a
-scan, and each column of 3 cells about a wet one is scanned only over the slices of its cells (ZBINS a cell
-along the last axis, sorted so by the NeighbourList) within the reach left at the column's distance across:
-a rebuild of the lists 4.3 -> 2.1 ms on the bench's 3D state. Each ghost's neighbours are first copied into
-contiguous scratch rows, so that the sums' loop, branch-free, vectorises without gathers: with AVX2 only
-(no gathers worth using) it had stayed scalar, and the values took 7.9-8.3 ms a rate evaluation on the
-bench's 3D state against 4.3-4.5 ms now (docs/performance.md, session of 2026-12-25). Scanning the
-ghost's 3^dim cells at every rate evaluation instead, mDBC cost 1.66x DBC's step in a 3D dam break of
-10 688 particles and 1.51x at 51 104 (docs/performance.md).
+The pass is compiled per kernel, dimension and interpolation (constants of the code, as in the pair loops).
+Fluid particles share h (the solver asserts it), not always m (physics.mass `hydrostatic`): the kernel's
+factors alpha_D h^-d (row 0) and alpha_D h^-(d+1) (the gradient rows) are applied once per ghost, not per
+pair, and a pair costs one division, for 1/rho_j (two with the cubic spline, whose f'/r needs 1/r). With every
+neighbour rebuild (`rebuild`) each ghost gets the list of fluid particles within the kernel's reach plus half
+the skin (plus the skin for a piston's: nothing moves more than half the skin before the next rebuild, so the
+list holds every neighbour until then; an empty list is a dry ghost), and the rows are cut into BLOCKS runs of
+about equal work (list lengths), which the threads share: the boundary rows are sorted by cell, so equal-sized
+runs left one thread with the wet walls and the other with the dry ones. The lists are built in the same
+blocks (the last rebuild's), each candidate written to the row's next slot while the row has room and kept
+only if near; a ghost in a cell with no fluid in the 3^dim cells about it is dry without a scan, and each
+column of 3 cells about a wet one is scanned only over the slices of its cells (ZBINS a cell along the last
+axis, sorted so by the NeighbourList) within the reach left at the column's distance across: a rebuild of the
+lists 4.3 -> 2.1 ms on the bench's 3D state. Each ghost's neighbours are first copied into contiguous scratch
+rows, so that the sums' loop, branch-free, vectorises without gathers: with AVX2 only (no gathers worth using)
+it had stayed scalar, and the values took 7.9-8.3 ms a rate evaluation on the bench's 3D state against 4.3-4.5
+ms now (docs/performance.md, session of 2026-12-25). Scanning the ghost's 3^dim cells at every rate evaluation
+instead, mDBC cost 1.66x DBC's step in a 3D dam break of 10 688 particles and 1.51x at 51 104
+(docs/performance.md).
 """
 import math
 
