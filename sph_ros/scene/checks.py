@@ -223,7 +223,7 @@ def _physics(scene, problems):
                           f"running anyway (time.allow_unstable_dt: true)", UnstableDtWarning, stacklevel=3)
     if scene.boundary.method == "mdbc" and scene.boundary.interpolation == "first_order" and not phys.density_diffusion:
         warnings.warn("boundary.interpolation first_order without density diffusion (physics.density_diffusion 0): "
-                      "water at rest starts to move (the seed's scheme: 18 % of sqrt(g H) within 10 s, against 0.8 % "
+                      "water at rest starts to move (the seed's scheme: 18 % of sqrt(g H) within 10 s, against 0.66 % "
                       "with boundary.interpolation shepard, the default without density diffusion; "
                       "docs/stability.md)", SchemeWarning, stacklevel=3)
     if time.dt is not None and time.dt > time.t_end:

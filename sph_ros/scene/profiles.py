@@ -36,10 +36,11 @@ profile (`apply_profile`):
   with the walls' rows on the water's lattice the start leaves still water within 0.6 % of sqrt(g H) where the
   seed's staggered rows gave 1.2 % at the corners (dx = 2 cm, docs/stability.md);
 - `boundary.interpolation` is `first_order` (the ghost's value corrected to first order, English et al.
-  2022) with density diffusion, `shepard` (its Shepard value, carried by the hydrostatic gradient) without:
-  the first-order correction extrapolates the density's gradient over 2 d_b, and without density diffusion
-  that gradient carries the unsmoothed noise of the water's density: under the seed's scheme still water
-  reached 18 % of sqrt(g H) in 10 s with it and stays within 0.8 % with the Shepard value (docs/stability.md).
+  2022) with density diffusion, `shepard` (its Shepard value, carried along the water column at rest)
+  without: the first-order correction extrapolates the density's gradient over 2 d_b, and without density
+  diffusion that gradient carries the unsmoothed noise of the water's density: under the seed's scheme still
+  water reached 18 % of sqrt(g H) in 10 s with it and stays within 0.66 % with the Shepard value (dx = 2 cm,
+  docs/stability.md).
 
 A field set in the scene (or by an override) wins over its profile.
 """
