@@ -45,6 +45,7 @@ COST_FULL = [(2, 0.0105, 2), (3, 0.029, 2)]
 COST_QUICK = [(2, 0.021, 2), (3, 0.04, 2)]
 PARTICLE_STEPS = {2: 1e7, 3: 5e6}  # work per timed window (full run; quick: a tenth)
 PROFILES = ("seed", "modern")  # every case runs under both (physics.profile)
+SPEEDUP_ROUNDS = 6  # pairs of short 1- and 2-thread windows for the paired 2T/1T (_interleaved_speedup)
 
 
 def add_arguments(p):
@@ -177,6 +178,29 @@ def _window(s, steps, threads):
             "neighbour_builds": s.nl.builds - b0, "sim_time_s": s.t - t0, "sim_s_per_wall_s": (s.t - t0) / wall}
 
 
+def _interleaved_speedup(s, steps, rounds):
+    """2 threads over 1 as the median over rounds of one 1-thread and one 2-thread window of `steps` steps
+    each, back to back (which goes first alternates; one untimed step after each switch, as the threads
+    wake): a ratio of two windows a second apart, where the machine's speed drifts by tens of percent
+    between the case's long windows. Returns (median, [min, max])."""
+    import statistics
+
+    import numba
+
+    ratios = []
+    for r in range(rounds):
+        per_step = {}
+        for threads in ((1, 2) if r % 2 == 0 else (2, 1)):
+            numba.set_num_threads(threads)
+            s.step()
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                s.step()
+            per_step[threads] = (time.perf_counter() - t0) / steps
+        ratios.append(per_step[1] / per_step[2])
+    return statistics.median(ratios), [min(ratios), max(ratios)]
+
+
 def _solver_bytes(s):
     """Bytes of the particle arrays and of the arrays the solver, its neighbour list and its integrator
     hold (each array once), and of the initial state kept for reset."""
@@ -203,10 +227,12 @@ def child_case(spec, out, quick, profile):
     runs = [_window(s, steps, 2), _window(s, steps, 1), _window(s, steps, 2)]
     two = [r for r in runs if r["threads"] == 2]
     best2 = max(two, key=lambda r: r["particle_steps_per_s"])
+    paired, paired_range = _interleaved_speedup(s, max(steps // 4, 5), 3 if quick else SPEEDUP_ROUNDS)
     return {"dim": dim, "dx": dx_c / k, "k": k, "profile": profile, "integrator": s.setup.integrator,
             "scheme": s.setup.scheme._asdict(), "fluid": s.n_fluid, "boundary": s.n_boundary,
             "particles": s.n_active, "t": s.t, "threads_2": best2, "threads_1": runs[1],
             "speedup_2_over_1": best2["particle_steps_per_s"] / runs[1]["particle_steps_per_s"],
+            "speedup_2_over_1_paired": paired, "speedup_2_over_1_paired_range": paired_range,
             "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
             "rss_before_particles_bytes": base_rss, "solver_array_bytes": _solver_bytes(s),
             "skin_over_support": s.setup.skin_factor, "max_density_error": s.density_error()}
@@ -491,7 +517,8 @@ def _print_case(c):
     print(f"  {c['profile']}: {c['particles']} particles ({c['fluid']} fluid): "
           f"{t2['particle_steps_per_s'] / 1e6:.2f} M "
           f"particle-steps/s on 2 threads, {t1['particle_steps_per_s'] / 1e6:.2f} M on 1 "
-          f"({c['speedup_2_over_1']:.2f}x); {c['peak_rss_bytes'] / c['particles']:.0f} B/particle peak RSS",
+          f"({c['speedup_2_over_1']:.2f}x; paired windows {c['speedup_2_over_1_paired']:.2f}x); "
+          f"{c['peak_rss_bytes'] / c['particles']:.0f} B/particle peak RSS",
           flush=True)
 
 
@@ -502,19 +529,22 @@ def markdown(r):
              f"Memory bandwidth (fused Numba triad, 24 B/element): {r['bandwidth']['triad_gb_s_1_threads']:.1f} GB/s "
              f"on 1 thread, {bw2:.1f} GB/s on 2.", "",
              "| case | profile | particles (fluid) | steps | wall 2T (s) | M particle-steps/s 2T | 1T | 2T/1T | "
+             "2T/1T, paired windows (median, range) | "
              "simulated s per wall s 2T | pairs/particle (listed, within the support; each pair once) | "
              "M pair interactions/s 2T | rebuilds | "
              "ns/particle-step 2T | B/particle-step (model) | share of bandwidth | "
              "peak RSS B/particle (above imports) | 1T CPU/wall | M particle-steps per CPU-s 1T |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
-             " --- |"]
+             " --- | --- |"]
     for c in r["cases"]:
         t2, t1 = c["threads_2"], c["threads_1"]
         bps = c["bytes_per_particle_step"]
         lines.append(
             f"| {c['dim']}D dx={c['dx']:.4g} | {c['profile']} | {c['particles']} ({c['fluid']}) | {t2['steps']} | "
             f"{t2['wall_s']:.2f} | {t2['particle_steps_per_s'] / 1e6:.2f} | {t1['particle_steps_per_s'] / 1e6:.2f} | "
-            f"{c['speedup_2_over_1']:.2f} | {t2['sim_s_per_wall_s']:.4f} | {t2['pairs_listed_per_particle']:.1f}, "
+            f"{c['speedup_2_over_1']:.2f} | {c['speedup_2_over_1_paired']:.2f} "
+            f"({c['speedup_2_over_1_paired_range'][0]:.2f}-{c['speedup_2_over_1_paired_range'][1]:.2f}) | "
+            f"{t2['sim_s_per_wall_s']:.4f} | {t2['pairs_listed_per_particle']:.1f}, "
             f"{t2['pairs_within_support_per_particle']:.1f} | {t2['pair_interactions_per_s'] / 1e6:.0f} | "
             f"{t2['neighbour_builds']} | {1e9 / t2['particle_steps_per_s']:.0f} | {bps:.0f} | "
             f"{bps * t2['particle_steps_per_s'] / (bw2 * 1e9):.0%} | {c['peak_rss_bytes'] / c['particles']:.0f} "
