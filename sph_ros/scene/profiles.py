@@ -33,8 +33,8 @@ H/40 (docs/validation.md), so it is the scene's choice.
 Under `boundary.method: mdbc` two boundary fields left null follow from the scheme rather than from the
 profile (`apply_profile`):
 - `boundary.layout` is `lattice`: mDBC mirrors each boundary particle onto the water's side of its face, and
-  with the walls' rows on the water's lattice the start leaves still water within 0.6 % of sqrt(g H) where the
-  seed's staggered rows gave 1.2 % at the corners (dx = 2 cm, docs/stability.md);
+  with the walls' rows on the water's lattice the start's transient in still water is 0.6 % of sqrt(g H) where
+  the seed's staggered rows gave 1.2 % at the corners (dx = 2 cm, docs/stability.md);
 - `boundary.interpolation` is `first_order` (the ghost's value corrected to first order, English et al.
   2022) with density diffusion, `shepard` (its Shepard value, carried along the water column at rest)
   without: the first-order correction extrapolates the density's gradient over 2 d_b, and without density
